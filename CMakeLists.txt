@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.22)
+project(rockcreep VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROCKCREEP_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(ROCKCREEP_BUILD_BENCH "Build the benchmark program" ${PROJECT_IS_TOP_LEVEL})
+
+find_package(box2d REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Bit-identical results need the same floating-point contraction everywhere.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+
+add_library(rockcreep_engine STATIC
+  src/geometry/cluster.cpp
+  src/crack/crack.cpp
+  src/bonds/bond_network.cpp
+  src/bonds/bond_loads.cpp
+  src/fracture/split.cpp
+  src/fracture/particle.cpp
+  src/world/world.cpp
+  src/scenarios/params.cpp
+  src/scenarios/crush.cpp
+  src/scenarios/crush_scenario.cpp
+  src/scenarios/registry.cpp
+  src/record/files.cpp
+  src/record/vtk.cpp
+  src/analysis/weibull.cpp
+)
+add_library(rockcreep::engine ALIAS rockcreep_engine)
+target_include_directories(rockcreep_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(rockcreep_engine PUBLIC ROCKCREEP_VERSION="${PROJECT_VERSION}")
+target_link_libraries(rockcreep_engine PUBLIC
+  box2d::box2d Eigen3::Eigen GSL::gsl fmt::fmt tomlplusplus::tomlplusplus
+  nlohmann_json::nlohmann_json)
+
+add_executable(rockcreep src/cli/main.cpp)
+target_link_libraries(rockcreep PRIVATE rockcreep::engine CLI11::CLI11)
+target_compile_definitions(rockcreep PRIVATE ROCKCREEP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+if(ROCKCREEP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_executable(rockcreep_tests
+    tests/crack_test.cpp
+    tests/weibull_test.cpp
+    tests/cluster_test.cpp
+    tests/bond_network_test.cpp
+    tests/split_test.cpp
+    tests/params_test.cpp
+    tests/crush_test.cpp
+  )
+  target_link_libraries(rockcreep_tests PRIVATE rockcreep::engine GTest::gtest_main)
+  target_compile_definitions(rockcreep_tests PRIVATE
+    ROCKCREEP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    ROCKCREEP_CLI="$<TARGET_FILE:rockcreep>")
+  add_dependencies(rockcreep_tests rockcreep)
+  include(GoogleTest)
+  gtest_discover_tests(rockcreep_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+if(ROCKCREEP_BUILD_BENCH)
+  add_executable(rockcreep_bench bench/bench_main.cpp)
+  target_link_libraries(rockcreep_bench PRIVATE rockcreep::engine)
+endif()

@@ -1,0 +1,83 @@
+// rockcreep benchmarks: named scenes, CSV on stdout (scene, repeats, metric,
+// value, unit) plus the build configuration. Speed is measured here, never
+// asserted by a test.
+#include "bonds/bond_network.h"
+#include "scenarios/crush.h"
+#include "scenarios/crush_scenario.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstring>
+#include <functional>
+#include <numeric>
+
+using namespace rc;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double secondsOf(const std::function<void()> &work) {
+  const auto start = Clock::now();
+  work();
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void row(const char *scene, int repeats, const char *metric, double value, const char *unit) {
+  fmt::print("{},{},{},{:.6g},{}\n", scene, repeats, metric, value, unit);
+}
+
+void benchBondNetwork() {
+  for (const char *shape : {"d", "hex61"}) {
+    const ClusterGeometry g = makeCluster(shape, 0.018);
+    std::vector<int> cells(g.cellCount()), bonds(g.bonds.size());
+    std::iota(cells.begin(), cells.end(), 0);
+    std::iota(bonds.begin(), bonds.end(), 0);
+    const int repeats = 200;
+    std::unique_ptr<BondNetwork> network;
+    const double factor_s = secondsOf([&] {
+      for (int i = 0; i < repeats; ++i)
+        network = std::make_unique<BondNetwork>(g, cells, bonds, BondStiffness{});
+    });
+    const std::vector<CellLoad> loads = {
+        {0, Vec2(0, -1e5), g.cell_centres_m[0]},
+        {g.cellCount() - 1, Vec2(0, 1e5), g.cell_centres_m.back()}};
+    const double solve_s = secondsOf([&] {
+      for (int i = 0; i < repeats * 10; ++i) network->solve(loads);
+    });
+    const std::string scene = fmt::format("bond_network_{}", shape);
+    row(scene.c_str(), repeats, "factorize", 1e6 * factor_s / repeats, "us");
+    row(scene.c_str(), repeats * 10, "solve", 1e6 * solve_s / (repeats * 10), "us");
+  }
+}
+
+void benchCrushBatch(int particles) {
+  CrushTestDef def;
+  std::vector<CrushResult> results;
+  const double wall_s = secondsOf([&] { results = runCrushBatch(def, 1, particles, 0, 1); });
+  long steps = 0, failures = 0;
+  for (const CrushResult &r : results) {
+    steps += r.settle_steps;
+    failures += long(r.failures.size());
+  }
+  row("crush_batch", particles, "wall_per_particle", 1e3 * wall_s / particles, "ms");
+  row("crush_batch", particles, "settle_steps_per_particle", double(steps) / particles, "steps");
+  row("crush_batch", particles, "failures_per_particle", double(failures) / particles, "cracks");
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+  const char *only = argc > 1 ? argv[1] : "";
+  fmt::print("# rockcreep {} bench, build {}, compiler {}\n", ROCKCREEP_VERSION,
+#ifdef NDEBUG
+             "optimized",
+#else
+             "debug",
+#endif
+             __VERSION__);
+  fmt::print("scene,repeats,metric,value,unit\n");
+  if (!*only || !std::strcmp(only, "bond_network")) benchBondNetwork();
+  if (!*only || !std::strcmp(only, "crush_batch")) benchCrushBatch(30);
+  return 0;
+}

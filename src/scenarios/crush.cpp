@@ -1,0 +1,325 @@
+#include "scenarios/crush.h"
+
+#include "bonds/bond_loads.h"
+#include "fracture/particle.h"
+#include "fracture/split.h"
+#include "record/vtk.h"
+#include "units/random.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace rc {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// A crack's response at unit platen load.
+struct CrackAtUnitLoad {
+  int fragment = 0;
+  int bond = 0;
+  StressIntensity k;
+  MtsResult mts;
+  bool closed = false;
+  double critical_load_N_per_m = kInfinity; ///< K_c / K_e(P = 1)
+};
+
+// The state of the specimen after one settle, at unit platen load.
+struct UnitLoadState {
+  bool has_load_path = false;
+  double rigid_gap_m = 0.0;
+  double compliance_m_per_N = 0.0; ///< elastic shortening per unit load
+  std::vector<CrackAtUnitLoad> cracks;
+};
+
+class CrushTest {
+public:
+  CrushTest(const CrushTestDef &def, std::uint64_t seed, std::uint64_t stream)
+      : def_(def), rng_(seed, stream), world_(worldDef(def)), bond_loads_(def.bond) {}
+
+  CrushResult run(const std::string &vtk_prefix);
+
+private:
+  static WorldDef worldDef(const CrushTestDef &def) {
+    WorldDef world = def.world;
+    world.friction = def.friction;
+    return world;
+  }
+  void build();
+  double gap_m() const;
+  UnitLoadState settleAndEvaluate();
+  void failCracks(const std::vector<CrackAtUnitLoad> &cracks, double load_N_per_m);
+  int largestFragmentCells() const;
+  int fragmentOfBond(int bond) const;
+
+  const CrushTestDef &def_;
+  Rng rng_;
+  World world_;
+  BondLoadSolver bond_loads_;
+  CrushResult result_;
+  int bottom_ = -1, top_ = -1;
+  double platen_half_thickness_m_ = 0.0;
+  double hold_force_N_ = 0.0;
+  SettleCriteria settle_;
+};
+
+void CrushTest::build() {
+  std::string shape = def_.shape;
+  if (shape == "mixed") {
+    static const char *kCutShapes[] = {"a", "b", "c", "d"};
+    shape = kCutShapes[rng_.below(4)];
+  }
+  const double angle_rad = def_.random_orientation
+                               ? 2.0 * std::numbers::pi * rng_.uniform()
+                               : def_.orientation_deg * std::numbers::pi / 180.0;
+  Particle particle =
+      makeParticle(makeCluster(shape, def_.diameter_m, def_.cell_shape), def_.crack, rng_.get());
+  const ClusterGeometry &geometry = particle.geometry;
+  result_.shape = shape;
+  result_.diameter_m = def_.diameter_m;
+  result_.orientation_deg = angle_rad * 180.0 / std::numbers::pi;
+  result_.cells = geometry.cellCount();
+  result_.bonds = int(geometry.bonds.size());
+
+  // Vertical extent of the rotated particle, to place the platens just clear of it.
+  const Pose pose{Vec2::Zero(), angle_rad};
+  double y_min = kInfinity, y_max = -kInfinity, x_sum = 0.0;
+  for (int c = 0; c < geometry.cellCount(); ++c) {
+    const Vec2 centre = pose.toWorld(geometry.cell_centres_m[c]);
+    x_sum += centre.x();
+    if (geometry.cell_shape == CellShape::disk) {
+      y_min = std::min(y_min, centre.y() - geometry.cell_radius_m);
+      y_max = std::max(y_max, centre.y() + geometry.cell_radius_m);
+    } else {
+      for (const Vec2 &corner : geometry.hexagonOutline_m(c)) {
+        y_min = std::min(y_min, pose.toWorld(corner).y());
+        y_max = std::max(y_max, pose.toWorld(corner).y());
+      }
+    }
+  }
+  const double r = geometry.cell_radius_m;
+  const double mass_kg =
+      def_.world.density_kg_per_m3 * geometry.cellArea_m2() * geometry.cellCount();
+  const double x_centre = x_sum / geometry.cellCount();
+  world_.addParticle(std::move(particle), pose);
+
+  platen_half_thickness_m_ = 0.25 * def_.diameter_m;
+  const Vec2 half_size(2.0 * def_.diameter_m, platen_half_thickness_m_);
+  const double clearance = 0.01 * r;
+  bottom_ = world_.addBoundary({x_centre, y_min - clearance - platen_half_thickness_m_}, half_size,
+                               BoundaryMotion::fixed, def_.platen_friction);
+  top_ = world_.addBoundary({x_centre, y_max + clearance + platen_half_thickness_m_}, half_size,
+                            BoundaryMotion::force_controlled, def_.platen_friction, mass_kg);
+  // Holding load: pushes the platen by a dt^2 = settle_load_ratio r per step,
+  // small enough for Box2D's contact solver to stay quasi-static. Its size does
+  // not matter otherwise: everything is normalised to unit load.
+  const double dt = def_.world.time_step_s;
+  hold_force_N_ = def_.settle_load_ratio * r * mass_kg / (dt * dt);
+  world_.setBoundaryForce(top_, -hold_force_N_);
+  settle_ = def_.settle;
+  settle_.reference_length_m = r;
+}
+
+double CrushTest::gap_m() const {
+  return world_.boundaryPosition_m(top_).y() - world_.boundaryPosition_m(bottom_).y() -
+         2.0 * platen_half_thickness_m_;
+}
+
+UnitLoadState CrushTest::settleAndEvaluate() {
+  const SettleReport report = settle(world_, settle_, [&] {
+    const double carried = boundaryContactForce_N(world_.contacts(), top_).y();
+    return std::abs(carried - hold_force_N_) < 1e-3 * hold_force_N_;
+  });
+  result_.settle_steps += report.steps;
+  if (!report.converged) ++result_.unconverged_settles;
+
+  UnitLoadState state;
+  state.rigid_gap_m = gap_m();
+  const std::vector<ContactPoint> &contacts = world_.contacts();
+  const double carried = boundaryContactForce_N(contacts, top_).y();
+  if (!(carried > 1e-6 * hold_force_N_)) return state; // nothing holds the platen up
+  state.has_load_path = true;
+  const double unit = 1.0 / carried;
+
+  double energy_J = 0.0; // at unit load
+  for (const ContactPoint &contact : contacts) {
+    if (contact.a.fragment < 0 && contact.b.fragment < 0) continue;
+    const double fn = contact.normal_force_N * unit, ft = contact.tangent_force_N * unit;
+    energy_J +=
+        0.5 * (fn * fn / def_.contact_normal_N_per_m + ft * ft / def_.contact_shear_N_per_m);
+  }
+  const std::vector<FragmentBondForces> bond_forces =
+      bond_loads_.solve(world_, contacts, unit, 0.0);
+  result_.factorizations = bond_loads_.factorizationCount();
+  for (const FragmentBondForces &fragment : bond_forces) {
+    energy_J += fragment.energy_J;
+    const Particle &particle = world_.particle(world_.fragments()[fragment.fragment].particle);
+    const double width_m = 2.0 * particle.geometry.cell_radius_m; // Eq. 6: sigma = F / 2r
+    for (std::size_t i = 0; i < fragment.bonds.size(); ++i) {
+      const int bond = fragment.bonds[i];
+      const double half_length = particle.crack_half_length_m[bond];
+      if (half_length <= 0.0) continue;
+      CrackAtUnitLoad crack;
+      crack.fragment = fragment.fragment;
+      crack.bond = bond;
+      const double sigma = fragment.forces[i].normal_N / width_m;
+      crack.closed = sigma <= 0.0;
+      crack.k =
+          stressIntensity(def_.crack, sigma, fragment.forces[i].shear_N / width_m, half_length);
+      crack.mts = maximumTangentialStress(crack.k);
+      if (crack.mts.equivalent_Pa_sqrt_m <= 0.0) continue;
+      crack.critical_load_N_per_m = def_.crack.toughness_Pa_sqrt_m / crack.mts.equivalent_Pa_sqrt_m;
+      state.cracks.push_back(crack);
+    }
+  }
+  // Most critical first; ties by bond id so the order never depends on containers.
+  std::sort(state.cracks.begin(), state.cracks.end(), [](const auto &x, const auto &y) {
+    return x.critical_load_N_per_m != y.critical_load_N_per_m
+               ? x.critical_load_N_per_m < y.critical_load_N_per_m
+               : x.bond < y.bond;
+  });
+  state.compliance_m_per_N = 2.0 * energy_J;
+  return state;
+}
+
+int CrushTest::fragmentOfBond(int bond) const {
+  for (int id : world_.aliveFragments()) {
+    const auto &bonds = world_.fragments()[id].bonds;
+    if (std::find(bonds.begin(), bonds.end(), bond) != bonds.end()) return id;
+  }
+  return -1;
+}
+
+void CrushTest::failCracks(const std::vector<CrackAtUnitLoad> &cracks, double load_N_per_m) {
+  // Every crack critical at this load fails; a later one cuts whichever piece
+  // holds its bond by then, so several failures in one fragment compose.
+  for (const CrackAtUnitLoad &crack : cracks) {
+    if (crack.critical_load_N_per_m > load_N_per_m * (1.0 + 1e-9)) break;
+    const int fragment_id = fragmentOfBond(crack.bond);
+    if (fragment_id < 0) continue; // already cut by an earlier failure of this event
+    Particle &particle = world_.particle(world_.fragments()[fragment_id].particle);
+    const Fragment fragment = world_.fragments()[fragment_id];
+    const SplitResult split =
+        splitAlongLine(particle.geometry, fragment.cells, fragment.bonds,
+                       crackLine(particle.geometry.bonds[crack.bond], crack.mts.kink_angle_rad));
+    for (int bond : split.removed_bonds) particle.bond_intact[bond] = 0;
+    world_.splitFragment(fragment_id, split.pieces);
+
+    CrackFailure failure;
+    failure.fragment = fragment_id;
+    failure.bond = crack.bond;
+    failure.load_N_per_m = load_N_per_m;
+    failure.k = {crack.k.mode_I * load_N_per_m, crack.k.mode_II * load_N_per_m};
+    failure.mts = {crack.mts.kink_angle_rad, crack.mts.equivalent_Pa_sqrt_m * load_N_per_m};
+    failure.half_length_m = particle.crack_half_length_m[crack.bond];
+    failure.closed = crack.closed;
+    failure.pattern =
+        classifyBreakage(split, int(fragment.cells.size()), def_.local_breakage_max_fraction);
+    failure.pieces = int(split.pieces.size());
+    result_.failures.push_back(failure);
+  }
+}
+
+int CrushTest::largestFragmentCells() const {
+  int largest = 0;
+  for (int id : world_.aliveFragments())
+    largest = std::max(largest, int(world_.fragments()[id].cells.size()));
+  return largest;
+}
+
+CrushResult CrushTest::run(const std::string &vtk_prefix) {
+  build();
+  if (!vtk_prefix.empty()) writeFragmentsVtp(world_, vtk_prefix + "_initial.vtp");
+
+  const double max_travel_m = def_.max_travel_ratio * def_.diameter_m;
+  const int min_largest = int(std::ceil(def_.min_largest_fragment_ratio * result_.cells));
+  double first_gap_m = 0.0;
+  double displacement_m = 0.0; // imposed platen travel since first contact
+  auto record = [&](double u, double force, const char *event) {
+    result_.curve.push_back({u, force, first_gap_m - u, event});
+    if (force > result_.peak_force_N_per_m) {
+      result_.peak_force_N_per_m = force;
+      result_.peak_gap_m = first_gap_m - u;
+    }
+  };
+
+  for (bool first = true;; first = false) {
+    const UnitLoadState state = settleAndEvaluate();
+    if (first) {
+      first_gap_m = state.rigid_gap_m;
+      record(0.0, 0.0, "contact");
+    }
+    if (!state.has_load_path) {
+      result_.stop_reason = "no load path";
+      break;
+    }
+    const double rigid_travel_m = first_gap_m - state.rigid_gap_m;
+    if (rigid_travel_m > displacement_m) {
+      // The fragments gave way: the load falls to zero while the platen closes in.
+      record(displacement_m, 0.0, "drop");
+      displacement_m = rigid_travel_m;
+    }
+    if (displacement_m >= max_travel_m) {
+      record(displacement_m, 0.0, "cap");
+      result_.stop_reason = "travel cap";
+      break;
+    }
+    const double current_load = (displacement_m - rigid_travel_m) / state.compliance_m_per_N;
+    if (!first) record(displacement_m, current_load, "drop");
+
+    const double critical_load =
+        state.cracks.empty() ? kInfinity : state.cracks.front().critical_load_N_per_m;
+    double load = current_load;
+    if (critical_load > current_load) {
+      const double travel_at_critical = rigid_travel_m + critical_load * state.compliance_m_per_N;
+      if (travel_at_critical > max_travel_m) {
+        record(max_travel_m, (max_travel_m - rigid_travel_m) / state.compliance_m_per_N, "cap");
+        result_.stop_reason = state.cracks.empty() ? "no crack can fail; travel cap" : "travel cap";
+        break;
+      }
+      displacement_m = travel_at_critical;
+      load = critical_load;
+      record(displacement_m, load, "crack");
+    }
+
+    const std::size_t failures_before = result_.failures.size();
+    failCracks(state.cracks, load);
+    if (failures_before == 0 && !result_.failures.empty()) {
+      const CrackFailure &failure = result_.failures.front();
+      result_.cracked = true;
+      result_.first_crack_force_N_per_m = load;
+      result_.first_crack_gap_m = first_gap_m - displacement_m;
+      result_.first_crack_strength_Pa = load / result_.first_crack_gap_m;
+      result_.first_failure_pattern = toString(failure.pattern);
+      result_.first_failure_mode = failure.closed ? "closed" : "tension";
+    }
+    if (largestFragmentCells() < min_largest) {
+      result_.stop_reason = "largest fragment below cap";
+      break;
+    }
+    if (int(result_.failures.size()) >= def_.max_failures) {
+      result_.stop_reason = "failure cap";
+      break;
+    }
+  }
+
+  if (result_.peak_gap_m > 0.0)
+    result_.peak_strength_Pa = result_.peak_force_N_per_m / result_.peak_gap_m;
+  result_.fragments = int(world_.aliveFragments().size());
+  result_.largest_fragment_cells = largestFragmentCells();
+  if (!vtk_prefix.empty()) writeFragmentsVtp(world_, vtk_prefix + "_final.vtp");
+  return result_;
+}
+
+} // namespace
+
+CrushResult crushParticle(const CrushTestDef &def, std::uint64_t seed, std::uint64_t rng_stream,
+                          const std::string &vtk_prefix) {
+  CrushTest test(def, seed, rng_stream);
+  return test.run(vtk_prefix);
+}
+
+} // namespace rc

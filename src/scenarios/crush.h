@@ -1,0 +1,98 @@
+// Single-particle crushing (paper Sect. 4): one cluster between two smooth,
+// stiff platens under displacement-controlled compression.
+//
+// Rigid fragments and rigid contacts fix the geometry; the loads are linear in
+// the platen force P at a fixed geometry (rigid-body statics is homogeneous),
+// so every crack's K_e is P times its value at unit load. The load at which the
+// next crack fails is therefore found exactly, without ramping: P_crit =
+// min K_c / K_e(P = 1). Box2D only re-settles the fragments after each split.
+// The platen displacement is the rigid travel of the top platen plus the
+// elastic shortening c P, with c = 2 W(P = 1) from the complementary energy of
+// the contact and bond springs (Castigliano).
+#pragma once
+
+#include "bonds/bond_network.h"
+#include "crack/crack.h"
+#include "geometry/cluster.h"
+#include "world/world.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rc {
+
+/// Everything one crushing test needs. Defaults: the paper's Sect. 4.
+struct CrushTestDef {
+  std::string shape = "c"; ///< cluster shape name, or "mixed" (uniform over a-d)
+  CellShape cell_shape = CellShape::hexagon;
+  double diameter_m = 0.018;      ///< D; paper 1.8 cm
+  bool random_orientation = true; ///< uniform resting angle; else orientation_deg
+  double orientation_deg = 0.0;
+  BondStiffness bond;                       ///< kn = ks = 1.5e8 N/m
+  double contact_normal_N_per_m = 1.5e8;    ///< contact spring kn (compliance, displacement)
+  double contact_shear_N_per_m = 1.5e8;     ///< contact spring ks
+  double friction = 0.7;                    ///< between fragments
+  double platen_friction = 0.0;             ///< smooth platens
+  CrackParams crack;                        ///< K_c = 1 MPa m^0.5, K_0 = 0.3 K_c, A = 0.5, s = 0.1
+  double max_travel_ratio = 0.3;            ///< peak cap: platen travel / D
+  double min_largest_fragment_ratio = 0.5;  ///< peak cap: largest fragment / initial cells
+  double local_breakage_max_fraction = 0.2; ///< chip if smallest piece <= this share of cells
+  int max_failures = 500;                   ///< safety cap on crack failures per particle
+  WorldDef world;                           ///< numerical world set-up (gravity 0 here)
+  double settle_load_ratio = 0.002;         ///< holding load as a dt^2 / r of the platen
+  SettleCriteria settle;                    ///< reference length is set to the cell radius
+};
+
+/// One point of the force-displacement curve.
+struct CurvePoint {
+  double displacement_m = 0.0; ///< platen travel since first contact
+  double force_N_per_m = 0.0;  ///< platen load per unit thickness
+  double gap_m = 0.0;          ///< platen gap
+  std::string event;           ///< "contact", "crack", "drop", "cap"
+};
+
+/// One crack that failed.
+struct CrackFailure {
+  int fragment = 0;
+  int bond = 0;
+  double load_N_per_m = 0.0;
+  StressIntensity k; ///< at failure
+  MtsResult mts;
+  double half_length_m = 0.0;
+  bool closed = false; ///< bond in compression (only with shear-driven closed cracks)
+  BreakagePattern pattern = BreakagePattern::global;
+  int pieces = 0;
+};
+
+struct CrushResult {
+  std::string shape;
+  double diameter_m = 0.0;
+  double orientation_deg = 0.0;
+  int cells = 0;
+  int bonds = 0;
+  bool cracked = false; ///< at least one crack failed
+  double first_crack_force_N_per_m = 0.0;
+  double first_crack_gap_m = 0.0;
+  double first_crack_strength_Pa = 0.0; ///< Eq. 12 at the first failure
+  std::string first_failure_pattern;    ///< "local", "global" or "" if none
+  std::string first_failure_mode;       ///< "tension" or "closed"
+  double peak_force_N_per_m = 0.0;
+  double peak_gap_m = 0.0;
+  double peak_strength_Pa = 0.0; ///< Eq. 12 at the capped peak
+  int fragments = 1;
+  int largest_fragment_cells = 0;
+  std::string stop_reason;
+  int settle_steps = 0;
+  int unconverged_settles = 0;
+  int factorizations = 0;
+  std::vector<CurvePoint> curve;
+  std::vector<CrackFailure> failures;
+};
+
+/// Runs one particle. rng_stream selects the particle's own random stream of
+/// the run seed; vtk_prefix, if not empty, gets "_initial.vtp" and "_final.vtp".
+CrushResult crushParticle(const CrushTestDef &def, std::uint64_t seed, std::uint64_t rng_stream,
+                          const std::string &vtk_prefix = "");
+
+} // namespace rc

@@ -1,0 +1,352 @@
+#include "scenarios/crush_scenario.h"
+
+#include "analysis/weibull.h"
+#include "record/files.h"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <thread>
+
+namespace rc {
+
+namespace {
+
+std::vector<ParamSpec> crushParams() {
+  const CrushTestDef d;
+  const CrackParams &c = d.crack;
+  std::vector<std::string> shapes = clusterShapeNames();
+  shapes.push_back("mixed");
+  return {
+      choiceParam("particle.shape", "cluster shape, or mixed (a-d uniformly)", d.shape, shapes),
+      choiceParam("particle.cell_shape", "cell shape", toString(d.cell_shape), {"hexagon", "disk"}),
+      numberParam("particle.diameter_m", "m", "particle diameter D (61-cell patch: 9 cells across)",
+                  d.diameter_m, 1e-4, 10.0),
+      flagParam("particle.random_orientation", "random initial angle", d.random_orientation),
+      numberParam("particle.orientation_deg", "deg", "initial angle if not random",
+                  d.orientation_deg, -360.0, 360.0),
+      numberParam("particle.density_kg_per_m3", "kg/m^3", "solid density",
+                  d.world.density_kg_per_m3, 1.0, 1e5),
+      numberParam("bond.kn_N_per_m", "N/m", "bond normal stiffness", d.bond.normal_N_per_m, 1.0,
+                  1e15),
+      numberParam("bond.ks_N_per_m", "N/m", "bond shear stiffness", d.bond.shear_N_per_m, 1.0,
+                  1e15),
+      numberParam("contact.kn_N_per_m", "N/m", "contact normal stiffness", d.contact_normal_N_per_m,
+                  1.0, 1e15),
+      numberParam("contact.ks_N_per_m", "N/m", "contact shear stiffness", d.contact_shear_N_per_m,
+                  1.0, 1e15),
+      numberParam("contact.friction", "", "fragment-fragment friction coefficient", d.friction, 0.0,
+                  10.0),
+      numberParam("contact.platen_friction", "", "platen friction coefficient (0: smooth)",
+                  d.platen_friction, 0.0, 10.0),
+      choiceParam("contact.bond_load", "contact forces that load the bonds", "box2d", {"box2d"}),
+      numberParam("crack.A", "", "maximum crack length ratio l_max/d", c.max_length_ratio_A, 0.0,
+                  1.0),
+      numberParam("crack.s", "", "standard deviation of l/d", c.length_ratio_sd_s, 0.0, 1.0),
+      numberParam("crack.probability", "", "probability that a bond holds a crack",
+                  c.crack_probability, 0.0, 1.0),
+      numberParam("crack.beta", "", "geometry factor beta of Eq. 7", c.geometry_factor_beta, 1e-6,
+                  100.0),
+      numberParam("crack.toughness_Pa_sqrt_m", "Pa m^0.5", "fracture toughness K_c",
+                  c.toughness_Pa_sqrt_m, 1.0, 1e9),
+      numberParam("crack.threshold_Pa_sqrt_m", "Pa m^0.5", "stress-corrosion limit K_0",
+                  c.threshold_Pa_sqrt_m, 0.0, 1e9),
+      numberParam("crack.V0_m_per_s", "m/s", "Charles' law velocity V0", c.charles_velocity_m_per_s,
+                  0.0, 1e6),
+      numberParam("crack.n", "", "Charles' law exponent n (> 2)", c.charles_exponent_n, 2.001,
+                  200.0),
+      choiceParam("crack.closed", "closed cracks (bond in compression)", toString(c.closed_crack),
+                  {"dormant", "shear", "shear_friction"}),
+      numberParam("crack.face_friction", "", "crack-face friction (shear_friction)",
+                  c.face_friction, 0.0, 10.0),
+      integerParam("test.particles", "particles per diameter", 30, 1, 100000),
+      listParam("test.size_series_m", "m",
+                "diameters of a size series (empty: particle.diameter_m)", {}, 1e-4, 10.0),
+      numberParam("test.max_travel_ratio", "", "peak cap: platen travel / D", d.max_travel_ratio,
+                  1e-3, 1.0),
+      numberParam("test.min_largest_fragment_ratio", "",
+                  "peak cap: largest fragment / initial cells", d.min_largest_fragment_ratio, 0.0,
+                  1.0),
+      numberParam("test.local_breakage_max_fraction", "",
+                  "chip (local breakage) if the smallest piece holds at most this share of cells",
+                  d.local_breakage_max_fraction, 0.0, 0.5),
+      integerParam("test.max_failures", "safety cap on crack failures per particle", d.max_failures,
+                   1, 1e6),
+      integerParam("test.threads", "worker threads (0: all cores)", 0, 0, 256),
+      flagParam("output.vtk", "write VTK snapshots of every particle", true),
+      flagParam("output.curves", "write one force-displacement CSV per particle", true),
+      numberParam("numerics.time_step_s", "s", "numerical time step (not creep time)",
+                  d.world.time_step_s, 1e-9, 10.0),
+      integerParam("numerics.velocity_iterations", "Box2D velocity iterations",
+                   d.world.velocity_iterations, 1, 10000),
+      integerParam("numerics.position_iterations", "Box2D position iterations",
+                   d.world.position_iterations, 1, 10000),
+      numberParam("numerics.damping_per_s", "1/s", "numerical damping of fragment motion",
+                  d.world.linear_damping_per_s, 0.0, 1e6),
+      numberParam("numerics.settle_load_ratio", "", "holding load as a dt^2 / r",
+                  d.settle_load_ratio, 1e-8, 0.1),
+      numberParam("numerics.settle_motion_tolerance", "",
+                  "settled when motion per step / r is below", d.settle.motion_tolerance, 1e-14,
+                  1.0),
+      integerParam("numerics.settle_max_steps", "step cap per settle", d.settle.max_steps, 10, 1e8),
+  };
+}
+
+nlohmann::json weibullJson(const std::vector<double> &strengths_Pa) {
+  nlohmann::json out;
+  out["n"] = strengths_Pa.size();
+  if (strengths_Pa.size() < 3) {
+    out["error"] = "fewer than 3 strengths";
+    return out;
+  }
+  try {
+    const WeibullFit fit = fitWeibull(strengths_Pa);
+    out["m"] = fit.modulus_m;
+    out["sigma0_Pa"] = fit.characteristic_Pa;
+    out["r2"] = fit.r_squared;
+  } catch (const std::invalid_argument &error) {
+    out["error"] = error.what();
+  }
+  return out;
+}
+
+// Weibull fits and breakage shares of one group of particles.
+nlohmann::json groupSummary(const std::vector<CrushResult> &results) {
+  std::vector<double> peak, first;
+  int local = 0, global = 0, closed = 0, uncracked = 0;
+  for (const CrushResult &r : results) {
+    if (r.peak_strength_Pa > 0.0) peak.push_back(r.peak_strength_Pa);
+    if (!r.cracked) {
+      ++uncracked;
+      continue;
+    }
+    first.push_back(r.first_crack_strength_Pa);
+    (r.first_failure_pattern == "local" ? local : global)++;
+    if (r.first_failure_mode == "closed") ++closed;
+  }
+  nlohmann::json out = weibullJson(peak);
+  out["first_crack"] = weibullJson(first);
+  const int cracked = local + global;
+  out["first_failure"] = {{"local", local},
+                          {"global", global},
+                          {"local_share", cracked ? double(local) / cracked : 0.0},
+                          {"closed_crack_share", cracked ? double(closed) / cracked : 0.0},
+                          {"uncracked_particles", uncracked}};
+  return out;
+}
+
+void writeCurve(const CrushResult &result, const std::string &path) {
+  CsvTable table({"displacement_m", "force_N_per_m", "gap_m", "event"});
+  for (const CurvePoint &p : result.curve)
+    table.row().add(p.displacement_m).add(p.force_N_per_m).add(p.gap_m).add(p.event);
+  table.write(path);
+}
+
+void runCrush(const RunContext &context) {
+  namespace fs = std::filesystem;
+  const ParamSet &params = context.params;
+  CrushTestDef def = crushTestDef(params);
+  const int count = int(params.integer("test.particles"));
+  int threads = int(params.integer("test.threads"));
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<double> diameters = params.list("test.size_series_m");
+  const bool series = !diameters.empty();
+  if (!series) diameters.push_back(def.diameter_m);
+
+  const fs::path out(context.out_dir);
+  const std::string vtk_dir = params.flag("output.vtk") ? (out / "vtk").string() : "";
+  if (!vtk_dir.empty()) fs::create_directories(vtk_dir);
+  if (params.flag("output.curves")) fs::create_directories(out / "curves");
+
+  std::vector<CrushResult> all;
+  nlohmann::json by_diameter = nlohmann::json::array();
+  for (std::size_t k = 0; k < diameters.size(); ++k) {
+    def.diameter_m = diameters[k];
+    // Streams are numbered across the series, so each particle has its own draw.
+    const std::uint64_t first_stream = std::uint64_t(k) * std::uint64_t(count);
+    std::vector<CrushResult> group =
+        runCrushBatch(def, context.seed, count, first_stream, threads, vtk_dir);
+    nlohmann::json summary = groupSummary(group);
+    summary["diameter_m"] = diameters[k];
+    by_diameter.push_back(summary);
+    all.insert(all.end(), group.begin(), group.end());
+    if (!context.quiet)
+      std::fprintf(stderr, "rockcreep: D = %.4g m: %d particles crushed\n", diameters[k], count);
+  }
+
+  CsvTable table({"particle",
+                  "shape",
+                  "diameter_m",
+                  "orientation_deg",
+                  "cells",
+                  "bonds",
+                  "first_crack_force_N_per_m",
+                  "first_crack_gap_m",
+                  "first_crack_strength_Pa",
+                  "first_failure_pattern",
+                  "first_failure_mode",
+                  "peak_force_N_per_m",
+                  "peak_gap_m",
+                  "strength_Pa",
+                  "failures",
+                  "fragments",
+                  "largest_fragment_cells",
+                  "stop_reason",
+                  "settle_steps",
+                  "unconverged_settles"});
+  CsvTable failures({"particle", "failure", "load_N_per_m", "bond", "K_I_Pa_sqrt_m",
+                     "K_II_Pa_sqrt_m", "theta0_deg", "K_e_Pa_sqrt_m", "half_length_m", "closed",
+                     "pattern", "pieces"});
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const CrushResult &r = all[i];
+    table.row()
+        .add(int(i))
+        .add(r.shape)
+        .add(r.diameter_m)
+        .add(r.orientation_deg)
+        .add(r.cells)
+        .add(r.bonds)
+        .add(r.first_crack_force_N_per_m)
+        .add(r.first_crack_gap_m)
+        .add(r.first_crack_strength_Pa)
+        .add(r.first_failure_pattern)
+        .add(r.first_failure_mode)
+        .add(r.peak_force_N_per_m)
+        .add(r.peak_gap_m)
+        .add(r.peak_strength_Pa)
+        .add(int(r.failures.size()))
+        .add(r.fragments)
+        .add(r.largest_fragment_cells)
+        .add(r.stop_reason)
+        .add(r.settle_steps)
+        .add(r.unconverged_settles);
+    for (std::size_t f = 0; f < r.failures.size(); ++f) {
+      const CrackFailure &x = r.failures[f];
+      failures.row()
+          .add(int(i))
+          .add(int(f))
+          .add(x.load_N_per_m)
+          .add(x.bond)
+          .add(x.k.mode_I)
+          .add(x.k.mode_II)
+          .add(x.mts.kink_angle_rad * 180.0 / 3.141592653589793)
+          .add(x.mts.equivalent_Pa_sqrt_m)
+          .add(x.half_length_m)
+          .add(x.closed ? 1 : 0)
+          .add(toString(x.pattern))
+          .add(x.pieces);
+    }
+    if (params.flag("output.curves"))
+      writeCurve(r, (out / "curves" / fmt::format("particle_{:04d}.csv", i)).string());
+  }
+  table.write((out / "crush_results.csv").string());
+  failures.write((out / "failures.csv").string());
+
+  // weibull.json: the fit of the (first) diameter, and every diameter of a series.
+  nlohmann::json weibull = by_diameter.front();
+  if (series) {
+    weibull["by_diameter"] = by_diameter;
+    std::vector<double> d, s;
+    for (const CrushResult &r : all)
+      if (r.peak_strength_Pa > 0.0) {
+        d.push_back(r.diameter_m);
+        s.push_back(r.peak_strength_Pa);
+      }
+    try {
+      const SizeEffectFit fit = fitSizeEffect(d, s);
+      weibull["size_effect"] = {
+          {"slope", fit.log_fit.slope},       {"intercept", fit.log_fit.intercept},
+          {"r2", fit.log_fit.r_squared},      {"implied_m_3d", fit.implied_m_3d},
+          {"implied_m_2d", fit.implied_m_2d}, {"self_similar_slope", -0.5}};
+    } catch (const std::invalid_argument &error) {
+      weibull["size_effect"] = {{"error", error.what()}};
+    }
+  }
+  writeJson((out / "weibull.json").string(), weibull);
+}
+
+} // namespace
+
+CrushTestDef crushTestDef(const ParamSet &p) {
+  CrushTestDef d;
+  d.shape = p.text("particle.shape");
+  parseCellShape(p.text("particle.cell_shape"), d.cell_shape);
+  d.diameter_m = p.number("particle.diameter_m");
+  d.random_orientation = p.flag("particle.random_orientation");
+  d.orientation_deg = p.number("particle.orientation_deg");
+  d.world.density_kg_per_m3 = p.number("particle.density_kg_per_m3");
+  d.bond = {p.number("bond.kn_N_per_m"), p.number("bond.ks_N_per_m")};
+  d.contact_normal_N_per_m = p.number("contact.kn_N_per_m");
+  d.contact_shear_N_per_m = p.number("contact.ks_N_per_m");
+  d.friction = p.number("contact.friction");
+  d.platen_friction = p.number("contact.platen_friction");
+  CrackParams &c = d.crack;
+  c.max_length_ratio_A = p.number("crack.A");
+  c.length_ratio_sd_s = p.number("crack.s");
+  c.crack_probability = p.number("crack.probability");
+  c.geometry_factor_beta = p.number("crack.beta");
+  c.toughness_Pa_sqrt_m = p.number("crack.toughness_Pa_sqrt_m");
+  c.threshold_Pa_sqrt_m = p.number("crack.threshold_Pa_sqrt_m");
+  c.charles_velocity_m_per_s = p.number("crack.V0_m_per_s");
+  c.charles_exponent_n = p.number("crack.n");
+  parseClosedCrackModel(p.text("crack.closed"), c.closed_crack);
+  c.face_friction = p.number("crack.face_friction");
+  if (c.threshold_Pa_sqrt_m > c.toughness_Pa_sqrt_m)
+    throw ScenarioError(
+        fmt::format("key 'crack.threshold_Pa_sqrt_m' ({:g} Pa m^0.5) must not exceed "
+                    "'crack.toughness_Pa_sqrt_m' ({:g} Pa m^0.5)",
+                    c.threshold_Pa_sqrt_m, c.toughness_Pa_sqrt_m));
+  d.max_travel_ratio = p.number("test.max_travel_ratio");
+  d.min_largest_fragment_ratio = p.number("test.min_largest_fragment_ratio");
+  d.local_breakage_max_fraction = p.number("test.local_breakage_max_fraction");
+  d.max_failures = int(p.integer("test.max_failures"));
+  d.world.time_step_s = p.number("numerics.time_step_s");
+  d.world.velocity_iterations = int(p.integer("numerics.velocity_iterations"));
+  d.world.position_iterations = int(p.integer("numerics.position_iterations"));
+  d.world.linear_damping_per_s = d.world.angular_damping_per_s = p.number("numerics.damping_per_s");
+  d.settle_load_ratio = p.number("numerics.settle_load_ratio");
+  d.settle.motion_tolerance = p.number("numerics.settle_motion_tolerance");
+  d.settle.max_steps = int(p.integer("numerics.settle_max_steps"));
+  return d;
+}
+
+std::vector<CrushResult> runCrushBatch(const CrushTestDef &def, std::uint64_t seed, int count,
+                                       std::uint64_t first_stream, int threads,
+                                       const std::string &vtk_dir) {
+  std::vector<CrushResult> results(count);
+  std::vector<std::exception_ptr> errors(count);
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    for (int i = next++; i < count; i = next++) {
+      const std::uint64_t stream = first_stream + std::uint64_t(i);
+      const std::string prefix =
+          vtk_dir.empty()
+              ? ""
+              : (std::filesystem::path(vtk_dir) / fmt::format("particle_{:04d}", stream)).string();
+      try {
+        results[i] = crushParticle(def, seed, stream, prefix);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, count); ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread &thread : pool) thread.join();
+  // The first failing particle's error, whatever thread ran it.
+  for (const std::exception_ptr &error : errors)
+    if (error) std::rethrow_exception(error);
+  return results;
+}
+
+ScenarioKind crushScenarioKind() {
+  return {"single_particle_crush",
+          "one cluster crushed between platens; Weibull statistics and size effect (paper Sect. 4)",
+          crushParams, runCrush};
+}
+
+} // namespace rc

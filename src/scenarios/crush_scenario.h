@@ -1,0 +1,21 @@
+// The "single_particle_crush" scenario kind: parameters, the batch of
+// particles (optionally over a size series), and its output files.
+#pragma once
+
+#include "scenarios/crush.h"
+#include "scenarios/registry.h"
+
+namespace rc {
+
+ScenarioKind crushScenarioKind();
+
+/// The test definition that resolved parameters describe.
+CrushTestDef crushTestDef(const ParamSet &params);
+
+/// Runs `count` particles of one diameter (streams first_stream, first_stream + 1, ...)
+/// on `threads` threads; results in stream order, independent of the thread count.
+std::vector<CrushResult> runCrushBatch(const CrushTestDef &def, std::uint64_t seed, int count,
+                                       std::uint64_t first_stream, int threads,
+                                       const std::string &vtk_dir = "");
+
+} // namespace rc

@@ -1,0 +1,83 @@
+#include "scenarios/registry.h"
+
+#include "record/files.h"
+#include "scenarios/crush_scenario.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+
+namespace rc {
+
+const std::vector<ScenarioKind> &scenarioKinds() {
+  static const std::vector<ScenarioKind> kinds = {crushScenarioKind()};
+  return kinds;
+}
+
+const ScenarioKind *findScenarioKind(const std::string &name) {
+  for (const ScenarioKind &kind : scenarioKinds())
+    if (kind.name == name) return &kind;
+  return nullptr;
+}
+
+RunContext resolveScenario(const std::string &file, const std::vector<std::string> &overrides,
+                           const std::string &out_dir) {
+  const std::string kind_name = readScenarioKind(file);
+  const ScenarioKind *kind = findScenarioKind(kind_name);
+  if (!kind) {
+    std::string known;
+    for (const ScenarioKind &k : scenarioKinds()) known += " \"" + k.name + "\"";
+    throw ScenarioError(
+        fmt::format("{}: unknown scenario kind '{}' (known:{})", file, kind_name, known));
+  }
+  std::vector<ParamSpec> specs = kind->params();
+  specs.insert(specs.begin(), ParamSpec{"seed",
+                                        "",
+                                        "run seed: same seed, same build, same results",
+                                        std::int64_t(1),
+                                        0,
+                                        4294967295.0,
+                                        {}});
+  RunContext context{ParamSet(std::move(specs)), 1, file, out_dir, false};
+  context.params.loadFile(file, kind_name);
+  for (const std::string &assignment : overrides) context.params.applyOverride(assignment);
+  context.seed = std::uint64_t(context.params.integer("seed"));
+  return context;
+}
+
+void runScenario(const ScenarioKind &kind, const RunContext &context) {
+  namespace fs = std::filesystem;
+  fs::create_directories(context.out_dir);
+  const std::string manifest_path = (fs::path(context.out_dir) / "manifest.json").string();
+  nlohmann::json manifest;
+  manifest["program"] = "rockcreep";
+  manifest["version"] = ROCKCREEP_VERSION;
+  manifest["kind"] = kind.name;
+  manifest["scenario_file"] = context.scenario_file;
+  manifest["seed"] = context.seed;
+  manifest["parameters"] = context.params.toJson();
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  manifest["started_utc"] = stamp;
+  manifest["status"] = "running";
+  writeJson(manifest_path, manifest);
+
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    kind.run(context);
+  } catch (const std::exception &error) {
+    manifest["status"] = "failed";
+    manifest["error"] = error.what();
+    writeJson(manifest_path, manifest);
+    throw;
+  }
+  manifest["wall_time_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  manifest["status"] = "complete";
+  writeJson(manifest_path, manifest);
+}
+
+} // namespace rc

@@ -1,0 +1,42 @@
+// The scenario registry: every scenario kind the command line, the tests and
+// the benchmarks can run, by name.
+#pragma once
+
+#include "scenarios/params.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace rc {
+
+/// What a run is given: resolved parameters, the seed, where to write.
+struct RunContext {
+  ParamSet params;
+  std::uint64_t seed = 1;
+  std::string scenario_file; ///< empty when run from defaults
+  std::string out_dir;
+  bool quiet = false;
+};
+
+struct ScenarioKind {
+  std::string name;
+  std::string summary;
+  std::function<std::vector<ParamSpec>()> params; ///< declared keys with defaults
+  std::function<void(const RunContext &)> run;    ///< writes the run directory
+};
+
+const std::vector<ScenarioKind> &scenarioKinds();
+/// Null if no kind has that name.
+const ScenarioKind *findScenarioKind(const std::string &name);
+
+/// Resolves a scenario file plus overrides into a context. Throws ScenarioError.
+RunContext resolveScenario(const std::string &file, const std::vector<std::string> &overrides,
+                           const std::string &out_dir);
+
+/// Runs: creates out_dir, writes manifest.json as "running", calls the kind,
+/// then marks the manifest "complete" with the wall time. Throws on failure
+/// (the manifest then says "failed").
+void runScenario(const ScenarioKind &kind, const RunContext &context);
+
+} // namespace rc

@@ -1,0 +1,49 @@
+// The Box2D scale layer: the only place that knows Box2D's units.
+//
+// Box2D 2.4.1 compiles its tolerances for 1 unit = 1 m (linear slop 5 mm, skin
+// 10 mm); an 18 mm cluster would be below its resolution. Box2D therefore works
+// in millimetres. Mass is scaled too: only a dt^2 matters for quasi-static
+// equilibrium, so the Box2D mass per area is a free numerical choice, and the
+// forces Box2D reports are converted back with the same factors.
+#pragma once
+
+#include <box2d/b2_math.h>
+
+#include <Eigen/Core>
+
+namespace rc {
+
+/// Converts between SI (m, kg per m thickness, N per m thickness, s) and Box2D units.
+struct Scale {
+  static constexpr double box2d_units_per_metre = 1000.0; ///< Box2D length unit = 1 mm
+  /// Box2D mass units per kg (per metre of thickness). A numerical choice: mass
+  /// scaling leaves quasi-static answers unchanged.
+  double box2d_mass_per_kg = 1.0;
+  /// Box2D time units per second of numerical time (not creep time).
+  double box2d_time_per_second = 1.0;
+
+  double toBox2dLength(double length_m) const { return length_m * box2d_units_per_metre; }
+  double toMetres(double length_box2d) const { return length_box2d / box2d_units_per_metre; }
+  b2Vec2 toBox2d(const Eigen::Vector2d &point_m) const {
+    return b2Vec2(float(toBox2dLength(point_m.x())), float(toBox2dLength(point_m.y())));
+  }
+  Eigen::Vector2d toMetres(const b2Vec2 &point_box2d) const {
+    return {toMetres(double(point_box2d.x)), toMetres(double(point_box2d.y))};
+  }
+  /// Box2D density (mass per mm^2) for a solid of density kg/m^3 and unit thickness.
+  double toBox2dDensity(double density_kg_per_m3) const {
+    return density_kg_per_m3 * box2d_mass_per_kg / (box2d_units_per_metre * box2d_units_per_metre);
+  }
+  /// Box2D force unit = mass * mm / time^2.
+  double newtonsPerBox2dForce() const {
+    return 1.0 / (box2d_mass_per_kg * box2d_units_per_metre) *
+           (box2d_time_per_second * box2d_time_per_second);
+  }
+  double toNewtons(double force_box2d) const { return force_box2d * newtonsPerBox2dForce(); }
+  double toBox2dForce(double force_N) const { return force_N / newtonsPerBox2dForce(); }
+  Eigen::Vector2d toNewtons(const b2Vec2 &force_box2d) const {
+    return {toNewtons(double(force_box2d.x)), toNewtons(double(force_box2d.y))};
+  }
+};
+
+} // namespace rc

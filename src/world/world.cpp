@@ -1,0 +1,281 @@
+#include "world/world.h"
+
+#include <box2d/box2d.h>
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace rc {
+
+namespace {
+
+// Body user data: fragment id + 1 in the low half, boundary id + 1 above it.
+constexpr uintptr_t kBoundaryTag = uintptr_t(1) << 32;
+
+BodyRef bodyRef(b2Fixture *fixture) {
+  BodyRef ref;
+  const uintptr_t tag = fixture->GetBody()->GetUserData().pointer;
+  if (tag >= kBoundaryTag) {
+    ref.boundary = int(tag - kBoundaryTag) - 1;
+  } else {
+    ref.fragment = int(tag) - 1;
+    ref.cell = int(fixture->GetUserData().pointer) - 1;
+  }
+  return ref;
+}
+
+} // namespace
+
+Vec2 Pose::rotateToWorld(const Vec2 &v) const {
+  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+Vec2 Pose::rotateToParticle(const Vec2 &v) const {
+  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
+  return {c * v.x() + s * v.y(), -s * v.x() + c * v.y()};
+}
+Vec2 Pose::toWorld(const Vec2 &p) const {
+  return position_m + rotateToWorld(p);
+}
+
+// Collects the impulses Box2D solved in one step. Only impulse->count points
+// are read: a stale second manifold point can linger otherwise (DESIGN.md).
+class World::ContactRecorder : public b2ContactListener {
+public:
+  ContactRecorder(const Scale &scale, double time_step_s, std::vector<ContactPoint> &out)
+      : scale_(scale), time_step_box2d_(time_step_s * scale.box2d_time_per_second), out_(out) {}
+
+  void PostSolve(b2Contact *contact, const b2ContactImpulse *impulse) override {
+    b2WorldManifold manifold;
+    contact->GetWorldManifold(&manifold);
+    const Vec2 normal(manifold.normal.x, manifold.normal.y);
+    for (int i = 0; i < impulse->count; ++i) {
+      ContactPoint point;
+      point.a = bodyRef(contact->GetFixtureA());
+      point.b = bodyRef(contact->GetFixtureB());
+      point.point_m = scale_.toMetres(manifold.points[i]);
+      point.normal = normal.normalized();
+      point.normal_force_N = scale_.toNewtons(impulse->normalImpulses[i] / time_step_box2d_);
+      point.tangent_force_N = scale_.toNewtons(impulse->tangentImpulses[i] / time_step_box2d_);
+      out_.push_back(point);
+    }
+  }
+
+private:
+  Scale scale_;
+  double time_step_box2d_;
+  std::vector<ContactPoint> &out_;
+};
+
+World::World(const WorldDef &def) : def_(def) {
+  const Scale &s = def_.scale;
+  const double accel_scale =
+      s.box2d_units_per_metre / (s.box2d_time_per_second * s.box2d_time_per_second);
+  world_ = std::make_unique<b2World>(b2Vec2(float(def_.gravity_m_per_s2.x() * accel_scale),
+                                            float(def_.gravity_m_per_s2.y() * accel_scale)));
+  world_->SetAllowSleeping(false);     // sleeping thresholds are tuned for metres
+  world_->SetContinuousPhysics(false); // TOI sub-steps would report extra impulses
+  world_->SetWarmStarting(true);       // mandatory for converged stacks
+  recorder_ = std::make_unique<ContactRecorder>(s, def_.time_step_s, contacts_);
+  world_->SetContactListener(recorder_.get());
+  b2BodyDef anchor_def;
+  anchor_ = world_->CreateBody(&anchor_def);
+}
+
+World::~World() {
+  world_->SetContactListener(nullptr);
+}
+
+b2Body *World::createFragmentBody(int fragment_id, const Pose &pose) {
+  Fragment &fragment = fragments_[fragment_id];
+  const Particle &particle = particles_[fragment.particle];
+  const ClusterGeometry &geometry = particle.geometry;
+  const Scale &s = def_.scale;
+
+  b2BodyDef body_def;
+  body_def.type = b2_dynamicBody;
+  body_def.position = s.toBox2d(pose.position_m);
+  body_def.angle = float(pose.angle_rad);
+  body_def.userData.pointer = uintptr_t(fragment_id + 1);
+  b2Body *body = world_->CreateBody(&body_def);
+
+  b2FixtureDef fixture_def;
+  fixture_def.density = float(s.toBox2dDensity(def_.density_kg_per_m3));
+  fixture_def.friction = float(def_.friction);
+  fixture_def.restitution = 0.0f;
+  for (int cell : fragment.cells) {
+    fixture_def.userData.pointer = uintptr_t(cell + 1);
+    if (geometry.cell_shape == CellShape::disk) {
+      b2CircleShape circle;
+      circle.m_p = s.toBox2d(geometry.cell_centres_m[cell]);
+      circle.m_radius = float(s.toBox2dLength(geometry.cell_radius_m));
+      fixture_def.shape = &circle;
+      body->CreateFixture(&fixture_def);
+    } else {
+      b2Vec2 vertices[6];
+      const auto outline = geometry.hexagonOutline_m(cell);
+      for (int k = 0; k < 6; ++k) vertices[k] = s.toBox2d(outline[k]);
+      b2PolygonShape polygon;
+      polygon.Set(vertices, 6);
+      fixture_def.shape = &polygon;
+      body->CreateFixture(&fixture_def);
+    }
+  }
+  return body;
+}
+
+int World::addParticle(Particle particle, const Pose &pose) {
+  const int particle_id = int(particles_.size());
+  Fragment fragment;
+  fragment.particle = particle_id;
+  for (int c = 0; c < particle.geometry.cellCount(); ++c) fragment.cells.push_back(c);
+  for (int b = 0; b < int(particle.geometry.bonds.size()); ++b)
+    if (particle.bond_intact[b]) fragment.bonds.push_back(b);
+  particles_.push_back(std::move(particle));
+  fragments_.push_back(std::move(fragment));
+  const int fragment_id = int(fragments_.size()) - 1;
+  fragments_[fragment_id].body = createFragmentBody(fragment_id, pose);
+  return particle_id;
+}
+
+int World::addBoundary(const Vec2 &centre_m, const Vec2 &half_size_m, BoundaryMotion motion,
+                       double friction, double mass_kg) {
+  const Scale &s = def_.scale;
+  const int id = int(boundaries_.size());
+  b2BodyDef body_def;
+  body_def.type = motion == BoundaryMotion::fixed ? b2_staticBody : b2_dynamicBody;
+  body_def.position = s.toBox2d(centre_m);
+  body_def.fixedRotation = true;
+  body_def.userData.pointer = kBoundaryTag + uintptr_t(id + 1);
+  b2Body *body = world_->CreateBody(&body_def);
+
+  b2PolygonShape box;
+  box.SetAsBox(float(s.toBox2dLength(half_size_m.x())), float(s.toBox2dLength(half_size_m.y())));
+  b2FixtureDef fixture_def;
+  fixture_def.shape = &box;
+  fixture_def.friction = float(friction);
+  const double area_box2d =
+      4.0 * s.toBox2dLength(half_size_m.x()) * s.toBox2dLength(half_size_m.y());
+  fixture_def.density =
+      motion == BoundaryMotion::fixed ? 0.0f : float(mass_kg * s.box2d_mass_per_kg / area_box2d);
+  body->CreateFixture(&fixture_def);
+
+  if (motion == BoundaryMotion::force_controlled) {
+    b2PrismaticJointDef slide;
+    slide.Initialize(anchor_, body, body->GetPosition(), b2Vec2(0.0f, 1.0f));
+    world_->CreateJoint(&slide);
+  }
+  boundaries_.push_back(body);
+  boundary_force_N_.push_back(0.0);
+  return id;
+}
+
+void World::setBoundaryForce(int boundary, double force_y_N) {
+  boundary_force_N_.at(boundary) = force_y_N;
+}
+
+std::vector<int> World::splitFragment(int fragment_id, const std::vector<FragmentPiece> &pieces) {
+  Fragment &parent = fragments_.at(fragment_id);
+  if (!parent.alive) throw std::logic_error("splitting a fragment that no longer exists");
+  b2Body *old_body = parent.body;
+  const Pose pose = fragmentPose(fragment_id);
+  const b2Vec2 velocity = old_body->GetLinearVelocity();
+  const float spin = old_body->GetAngularVelocity();
+  const b2Vec2 old_centre = old_body->GetWorldCenter();
+  const int particle_id = parent.particle;
+  parent.alive = false;
+  parent.body = nullptr;
+  world_->DestroyBody(old_body);
+
+  std::vector<int> ids;
+  for (const FragmentPiece &piece : pieces) {
+    Fragment fragment;
+    fragment.particle = particle_id;
+    fragment.cells = piece.cells;
+    fragment.bonds = piece.bonds;
+    fragments_.push_back(std::move(fragment));
+    const int id = int(fragments_.size()) - 1;
+    b2Body *body = createFragmentBody(id, pose);
+    // The parent's rigid velocity field, evaluated at the piece's centre.
+    body->SetLinearVelocity(velocity + b2Cross(spin, body->GetWorldCenter() - old_centre));
+    body->SetAngularVelocity(spin);
+    fragments_[id].body = body;
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+void World::step() {
+  const Scale &s = def_.scale;
+  for (std::size_t i = 0; i < boundaries_.size(); ++i)
+    if (boundaries_[i]->GetType() == b2_dynamicBody)
+      boundaries_[i]->ApplyForceToCenter(b2Vec2(0.0f, float(s.toBox2dForce(boundary_force_N_[i]))),
+                                         true);
+  // Damping is applied here, before the step, not by Box2D: Box2D damps the
+  // velocity after adding gravity and applied forces, so its damping would
+  // pass on only F / (1 + c dt) of every load to the contacts.
+  const double dt = def_.time_step_s;
+  const float linear_keep = float(1.0 / (1.0 + dt * def_.linear_damping_per_s));
+  const float angular_keep = float(1.0 / (1.0 + dt * def_.angular_damping_per_s));
+  for (const Fragment &fragment : fragments_) {
+    if (!fragment.alive) continue;
+    fragment.body->SetLinearVelocity(linear_keep * fragment.body->GetLinearVelocity());
+    fragment.body->SetAngularVelocity(angular_keep * fragment.body->GetAngularVelocity());
+  }
+  contacts_.clear();
+  world_->Step(float(def_.time_step_s * s.box2d_time_per_second), def_.velocity_iterations,
+               def_.position_iterations);
+  ++steps_;
+}
+
+std::vector<int> World::aliveFragments() const {
+  std::vector<int> ids;
+  for (int i = 0; i < int(fragments_.size()); ++i)
+    if (fragments_[i].alive) ids.push_back(i);
+  return ids;
+}
+
+Pose World::fragmentPose(int fragment) const {
+  const b2Body *body = fragments_.at(fragment).body;
+  return {def_.scale.toMetres(body->GetPosition()), double(body->GetAngle())};
+}
+
+double World::maxStepMotionRatio(double reference_length_m) const {
+  const Scale &s = def_.scale;
+  const double dt = def_.time_step_s * s.box2d_time_per_second;
+  double largest = 0.0;
+  for (const b2Body *body = world_->GetBodyList(); body; body = body->GetNext()) {
+    if (body->GetType() != b2_dynamicBody) continue;
+    // Translation plus the rotation felt one reference length from the centre.
+    const double motion =
+        (double(body->GetLinearVelocity().Length()) +
+         std::abs(double(body->GetAngularVelocity())) * s.toBox2dLength(reference_length_m)) *
+        dt;
+    largest = std::max(largest, s.toMetres(motion) / reference_length_m);
+  }
+  return largest;
+}
+
+Vec2 World::boundaryPosition_m(int boundary) const {
+  return def_.scale.toMetres(boundaries_.at(boundary)->GetPosition());
+}
+
+double World::boundaryVelocityY_m_per_s(int boundary) const {
+  const Scale &s = def_.scale;
+  return s.toMetres(double(boundaries_.at(boundary)->GetLinearVelocity().y)) *
+         s.box2d_time_per_second;
+}
+
+Vec2 boundaryContactForce_N(const std::vector<ContactPoint> &contacts, int boundary) {
+  Vec2 total = Vec2::Zero();
+  for (const ContactPoint &contact : contacts) {
+    const Vec2 tangent(contact.normal.y(), -contact.normal.x());
+    const Vec2 on_b = contact.normal_force_N * contact.normal + contact.tangent_force_N * tangent;
+    if (contact.b.boundary == boundary && contact.a.fragment >= 0) total += on_b;
+    if (contact.a.boundary == boundary && contact.b.fragment >= 0) total -= on_b;
+  }
+  return total;
+}
+
+} // namespace rc

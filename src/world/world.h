@@ -1,0 +1,161 @@
+// The Box2D world of a scene: one compound body per fragment (one fixture per
+// cell), boundaries (platens, walls) as boxes, and the contact forces Box2D
+// settled on. SI at this interface; the scale layer converts to Box2D's mm.
+#pragma once
+
+#include "fracture/particle.h"
+#include "fracture/split.h"
+#include "units/scale.h"
+
+#include <memory>
+#include <vector>
+
+class b2World;
+class b2Body;
+
+namespace rc {
+
+/// Numerical set-up of the world. Numerical time is not creep time: only a
+/// dt^2 matters for the quasi-static states we read.
+struct WorldDef {
+  Scale scale;
+  Vec2 gravity_m_per_s2 = Vec2::Zero(); ///< 0 for crushing; -9.81 y for packings
+  double density_kg_per_m3 = 2640.0;    ///< solid density (specific gravity 2.64)
+  double friction = 0.7;                ///< fragment-fragment Coulomb coefficient
+  double time_step_s = 1.0 / 60.0;      ///< numerical step
+  int velocity_iterations = 20;
+  int position_iterations = 8;
+  double linear_damping_per_s = 5.0; ///< numerical damping toward rest
+  double angular_damping_per_s = 5.0;
+};
+
+/// What a contact point touches on one side.
+struct BodyRef {
+  int fragment = -1; ///< fragment id, or -1 for a boundary
+  int cell = -1;     ///< particle cell of that fragment
+  int boundary = -1; ///< boundary id, or -1 for a fragment
+};
+
+/// One contact point of the last step. The force on side b is
+/// normal_force_N * normal + tangent_force_N * tangent, tangent = (n_y, -n_x);
+/// side a gets the opposite. N per m thickness, world frame.
+struct ContactPoint {
+  BodyRef a, b;
+  Vec2 point_m;
+  Vec2 normal; ///< unit, from a to b
+  double normal_force_N = 0.0;
+  double tangent_force_N = 0.0;
+};
+
+/// A fragment: a connected set of one particle's cells and the intact bonds between them.
+struct Fragment {
+  int particle = 0;
+  std::vector<int> cells;
+  std::vector<int> bonds;
+  bool alive = true; ///< false once it was split into new fragments
+  b2Body *body = nullptr;
+};
+
+enum class BoundaryMotion { fixed, force_controlled };
+
+/// Position and angle of a fragment (particle frame -> world frame).
+struct Pose {
+  Vec2 position_m;
+  double angle_rad = 0.0;
+  Vec2 toWorld(const Vec2 &particle_point) const;
+  Vec2 rotateToWorld(const Vec2 &particle_vector) const;
+  Vec2 rotateToParticle(const Vec2 &world_vector) const;
+};
+
+class World {
+public:
+  explicit World(const WorldDef &def);
+  ~World();
+  World(const World &) = delete;
+  World &operator=(const World &) = delete;
+
+  /// Adds a particle as one fragment at a pose; returns the particle id.
+  int addParticle(Particle particle, const Pose &pose);
+  /// Adds a rectangular boundary. A force-controlled one moves only along y
+  /// (prismatic joint, fixed rotation) under the force set by setBoundaryForce.
+  int addBoundary(const Vec2 &centre_m, const Vec2 &half_size_m, BoundaryMotion motion,
+                  double friction, double mass_kg = 0.0);
+  /// Vertical force on a force-controlled boundary, N per m; applied every step.
+  void setBoundaryForce(int boundary, double force_y_N);
+
+  /// Replaces a fragment by the given pieces (cells and bonds of it), each a new
+  /// body with the parent's pose and velocity field. Returns the new ids.
+  std::vector<int> splitFragment(int fragment, const std::vector<FragmentPiece> &pieces);
+
+  void step();
+  /// Contact points of the last step (only points Box2D solved).
+  const std::vector<ContactPoint> &contacts() const { return contacts_; }
+
+  const std::vector<Fragment> &fragments() const { return fragments_; }
+  std::vector<int> aliveFragments() const;
+  const Particle &particle(int id) const { return particles_[id]; }
+  Particle &particle(int id) { return particles_[id]; }
+  int particleCount() const { return int(particles_.size()); }
+
+  Pose fragmentPose(int fragment) const;
+  /// Largest displacement of any fragment in the last step over the given length.
+  double maxStepMotionRatio(double reference_length_m) const;
+  Vec2 boundaryPosition_m(int boundary) const;
+  double boundaryVelocityY_m_per_s(int boundary) const;
+  double stepCount() const { return double(steps_); }
+  const WorldDef &def() const { return def_; }
+
+private:
+  b2Body *createFragmentBody(int fragment, const Pose &pose);
+  class ContactRecorder;
+
+  WorldDef def_;
+  std::unique_ptr<b2World> world_;
+  std::unique_ptr<ContactRecorder> recorder_;
+  std::vector<Particle> particles_;
+  std::vector<Fragment> fragments_;
+  std::vector<b2Body *> boundaries_;
+  std::vector<double> boundary_force_N_;
+  b2Body *anchor_ = nullptr; ///< static body the force-controlled boundaries slide on
+  std::vector<ContactPoint> contacts_;
+  long steps_ = 0;
+};
+
+/// Net force that fragments exert on a boundary through the given contacts, N per m.
+Vec2 boundaryContactForce_N(const std::vector<ContactPoint> &contacts, int boundary);
+
+/// When a world counts as settled: every body moves less than
+/// motion_tolerance * reference length per step, and `balanced` agrees.
+struct SettleCriteria {
+  double reference_length_m = 1e-3; ///< typically the cell radius
+  double motion_tolerance = 1e-6;   ///< per step, relative to the reference length
+  int min_steps = 30;
+  int max_steps = 20000;
+  int check_every = 10;
+};
+
+struct SettleReport {
+  int steps = 0;
+  bool converged = false;
+  double motion_ratio = 0.0; ///< at the last check
+};
+
+/// Steps until the criteria hold (or max_steps). `balanced` adds a
+/// scene-specific force-balance check on the last step's contacts.
+template <class Balanced>
+SettleReport settle(World &world, const SettleCriteria &criteria, Balanced &&balanced) {
+  SettleReport report;
+  while (report.steps < criteria.max_steps) {
+    world.step();
+    ++report.steps;
+    if (report.steps < criteria.min_steps || report.steps % criteria.check_every != 0) continue;
+    report.motion_ratio = world.maxStepMotionRatio(criteria.reference_length_m);
+    if (report.motion_ratio < criteria.motion_tolerance && balanced()) {
+      report.converged = true;
+      break;
+    }
+  }
+  return report;
+}
+
+} // namespace rc

@@ -1,0 +1,131 @@
+#include "scenarios/crush.h"
+#include "scenarios/crush_scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace rc;
+
+namespace {
+
+std::string slurp(const std::filesystem::path &path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int runCli(const std::string &arguments) {
+  const std::string command = std::string(ROCKCREEP_CLI) + " " + arguments + " 2>/dev/null";
+  return WEXITSTATUS(std::system(command.c_str()));
+}
+
+std::string scenario(const std::string &name) {
+  return std::string(ROCKCREEP_SOURCE_DIR) + "/scenarios/" + name;
+}
+
+} // namespace
+
+TEST(Crush, FirstFailureIsExactlyAtTheToughness) {
+  // The load is raised exactly to P_crit = K_c / K_e(P = 1): the failing crack
+  // sits at K_e = K_c to rounding (relative 1e-9).
+  CrushTestDef def;
+  for (std::uint64_t stream = 0; stream < 4; ++stream) {
+    const CrushResult r = crushParticle(def, 7, stream);
+    if (!r.cracked) continue;
+    const CrackFailure &first = r.failures.front();
+    EXPECT_NEAR(first.mts.equivalent_Pa_sqrt_m, def.crack.toughness_Pa_sqrt_m,
+                1e-9 * def.crack.toughness_Pa_sqrt_m);
+    EXPECT_GT(first.k.mode_I, 0.0); // dormant closed cracks: only tension fails
+    EXPECT_GE(r.peak_force_N_per_m, r.first_crack_force_N_per_m);
+    EXPECT_GT(r.first_crack_strength_Pa, 0.0);
+  }
+}
+
+TEST(Crush, CellsAreConservedAndTheCurveMovesForward) {
+  CrushTestDef def;
+  def.shape = "mixed";
+  for (std::uint64_t stream = 0; stream < 3; ++stream) {
+    const CrushResult r = crushParticle(def, 3, stream);
+    EXPECT_GE(r.fragments, 1);
+    EXPECT_LE(r.largest_fragment_cells, r.cells);
+    EXPECT_FALSE(r.stop_reason.empty());
+    ASSERT_FALSE(r.curve.empty());
+    for (std::size_t i = 1; i < r.curve.size(); ++i)
+      EXPECT_GE(r.curve[i].displacement_m, r.curve[i - 1].displacement_m - 1e-15);
+    EXPECT_LE(r.curve.back().displacement_m, def.max_travel_ratio * def.diameter_m * (1 + 1e-12));
+    int pieces = 1;
+    for (const CrackFailure &f : r.failures) pieces += f.pieces - 1;
+    EXPECT_EQ(pieces, r.fragments);
+  }
+}
+
+TEST(Crush, ShearDrivenClosedCracksFailEarlierOrEqual) {
+  // Letting compressed bonds' shear drive their cracks can only add failure
+  // modes: the first-crack load never rises (same draw, same pose).
+  CrushTestDef dormant;
+  dormant.random_orientation = false;
+  dormant.orientation_deg = 17.0;
+  CrushTestDef shear = dormant;
+  shear.crack.closed_crack = ClosedCrackModel::shear;
+  for (std::uint64_t stream = 0; stream < 3; ++stream) {
+    const CrushResult a = crushParticle(dormant, 5, stream), b = crushParticle(shear, 5, stream);
+    if (!a.cracked) continue;
+    ASSERT_TRUE(b.cracked);
+    EXPECT_LE(b.first_crack_force_N_per_m, a.first_crack_force_N_per_m * (1 + 1e-9));
+  }
+}
+
+TEST(Crush, ThreadCountDoesNotChangeResults) {
+  CrushTestDef def;
+  const auto one = runCrushBatch(def, 11, 4, 0, 1);
+  const auto two = runCrushBatch(def, 11, 4, 0, 2);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(one[i].peak_force_N_per_m, two[i].peak_force_N_per_m);
+    EXPECT_EQ(one[i].first_crack_force_N_per_m, two[i].first_crack_force_N_per_m);
+    EXPECT_EQ(one[i].orientation_deg, two[i].orientation_deg);
+  }
+}
+
+TEST(CrushCli, SameSeedGivesIdenticalResultsAndACompleteManifest) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::temp_directory_path() / "rockcreep_crush_cli";
+  fs::remove_all(base);
+  const std::string args = " --set test.particles=5 --set output.vtk=false --seed 42 --quiet";
+  ASSERT_EQ(runCli("run " + scenario("single_particle_crush.toml") + " --out " +
+                   (base / "a").string() + args),
+            0);
+  ASSERT_EQ(runCli("run " + scenario("single_particle_crush.toml") + " --out " +
+                   (base / "b").string() + args),
+            0);
+  const std::string a = slurp(base / "a" / "crush_results.csv");
+  EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 5);
+  EXPECT_EQ(a, slurp(base / "b" / "crush_results.csv"));
+  const std::string manifest = slurp(base / "a" / "manifest.json");
+  EXPECT_NE(manifest.find("\"status\": \"complete\""), std::string::npos);
+  EXPECT_NE(manifest.find("\"seed\": 42"), std::string::npos);
+  EXPECT_TRUE(fs::exists(base / "a" / "weibull.json"));
+  EXPECT_TRUE(fs::exists(base / "a" / "curves" / "particle_0004.csv"));
+  // A different seed gives a different draw.
+  ASSERT_EQ(runCli("run " + scenario("single_particle_crush.toml") + " --out " +
+                   (base / "c").string() +
+                   " --set test.particles=5 --set output.vtk=false --seed 43 --quiet"),
+            0);
+  EXPECT_NE(a, slurp(base / "c" / "crush_results.csv"));
+}
+
+TEST(CrushCli, BadInputFailsWithoutACompleteResult) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / "rockcreep_crush_bad";
+  fs::remove_all(out);
+  EXPECT_EQ(runCli("run " + scenario("single_particle_crush.toml") + " --out " + out.string() +
+                   " --set crack.A=2"),
+            2);
+  EXPECT_FALSE(fs::exists(out / "manifest.json"));
+  EXPECT_EQ(runCli("run /nonexistent.toml --out " + out.string()), 2);
+  EXPECT_NE(runCli("run"), 0);
+}
