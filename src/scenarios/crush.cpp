@@ -238,16 +238,18 @@ CrushResult CrushTest::run(const std::string &vtk_prefix) {
   const int min_largest = int(std::ceil(def_.min_largest_fragment_ratio * result_.cells));
   double first_gap_m = 0.0;
   double displacement_m = 0.0; // imposed platen travel since first contact
+  double rigid_gap_m = 0.0; // platen gap of the settled rigid geometry
   auto record = [&](double u, double force, const char *event) {
     result_.curve.push_back({u, force, first_gap_m - u, event});
     if (force > result_.peak_force_N_per_m) {
       result_.peak_force_N_per_m = force;
-      result_.peak_gap_m = first_gap_m - u;
+      result_.peak_gap_m = rigid_gap_m;
     }
   };
 
   for (bool first = true;; first = false) {
     const UnitLoadState state = settleAndEvaluate();
+    rigid_gap_m = state.rigid_gap_m;
     if (first) {
       first_gap_m = state.rigid_gap_m;
       record(0.0, 0.0, "contact");
@@ -291,7 +293,7 @@ CrushResult CrushTest::run(const std::string &vtk_prefix) {
       const CrackFailure &failure = result_.failures.front();
       result_.cracked = true;
       result_.first_crack_force_N_per_m = load;
-      result_.first_crack_gap_m = first_gap_m - displacement_m;
+      result_.first_crack_gap_m = rigid_gap_m;
       result_.first_crack_strength_Pa = load / result_.first_crack_gap_m;
       result_.first_failure_pattern = toString(failure.pattern);
       result_.first_failure_mode = failure.closed ? "closed" : "tension";

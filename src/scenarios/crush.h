@@ -48,7 +48,7 @@ struct CrushTestDef {
 struct CurvePoint {
   double displacement_m = 0.0; ///< platen travel since first contact
   double force_N_per_m = 0.0;  ///< platen load per unit thickness
-  double gap_m = 0.0;          ///< platen gap
+  double gap_m = 0.0;          ///< platen gap, elastic shortening included
   std::string event;           ///< "contact", "crack", "drop", "cap"
 };
 
@@ -73,12 +73,12 @@ struct CrushResult {
   int bonds = 0;
   bool cracked = false; ///< at least one crack failed
   double first_crack_force_N_per_m = 0.0;
-  double first_crack_gap_m = 0.0;
+  double first_crack_gap_m = 0.0;       ///< rigid platen gap d at the first failure
   double first_crack_strength_Pa = 0.0; ///< Eq. 12 at the first failure
   std::string first_failure_pattern;    ///< "local", "global" or "" if none
   std::string first_failure_mode;       ///< "tension" or "closed"
   double peak_force_N_per_m = 0.0;
-  double peak_gap_m = 0.0;
+  double peak_gap_m = 0.0;       ///< rigid platen gap d at the peak (Eq. 12)
   double peak_strength_Pa = 0.0; ///< Eq. 12 at the capped peak
   int fragments = 1;
   int largest_fragment_cells = 0;
