@@ -30,6 +30,8 @@ add_library(rockcreep_engine STATIC
   src/fracture/split.cpp
   src/fracture/particle.cpp
   src/world/world.cpp
+  src/contact/min_energy.cpp
+  src/contact/world_contacts.cpp
   src/scenarios/params.cpp
   src/scenarios/crush.cpp
   src/scenarios/crush_scenario.cpp
@@ -60,6 +62,7 @@ if(ROCKCREEP_BUILD_TESTS)
     tests/split_test.cpp
     tests/params_test.cpp
     tests/crush_test.cpp
+    tests/min_energy_test.cpp
   )
   target_link_libraries(rockcreep_tests PRIVATE rockcreep::engine GTest::gtest_main)
   target_compile_definitions(rockcreep_tests PRIVATE

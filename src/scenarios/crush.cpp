@@ -138,7 +138,14 @@ UnitLoadState CrushTest::settleAndEvaluate() {
 
   UnitLoadState state;
   state.rigid_gap_m = gap_m();
-  const std::vector<ContactPoint> &contacts = world_.contacts();
+  std::vector<ContactPoint> contacts = world_.contacts();
+  if (def_.bond_load == BondLoadModel::min_energy) {
+    MinEnergyResult report;
+    contacts = minEnergyContactForces(
+        world_, contacts, {def_.contact_normal_N_per_m, def_.contact_shear_N_per_m}, &report);
+    result_.max_equilibrium_residual =
+        std::max(result_.max_equilibrium_residual, report.equilibrium_residual);
+  }
   const double carried = boundaryContactForce_N(contacts, top_).y();
   if (!(carried > 1e-6 * hold_force_N_)) return state; // nothing holds the platen up
   state.has_load_path = true;
@@ -238,7 +245,7 @@ CrushResult CrushTest::run(const std::string &vtk_prefix) {
   const int min_largest = int(std::ceil(def_.min_largest_fragment_ratio * result_.cells));
   double first_gap_m = 0.0;
   double displacement_m = 0.0; // imposed platen travel since first contact
-  double rigid_gap_m = 0.0; // platen gap of the settled rigid geometry
+  double rigid_gap_m = 0.0;    // platen gap of the settled rigid geometry
   auto record = [&](double u, double force, const char *event) {
     result_.curve.push_back({u, force, first_gap_m - u, event});
     if (force > result_.peak_force_N_per_m) {

@@ -12,6 +12,7 @@
 #pragma once
 
 #include "bonds/bond_network.h"
+#include "contact/world_contacts.h"
 #include "crack/crack.h"
 #include "geometry/cluster.h"
 #include "world/world.h"
@@ -29,11 +30,12 @@ struct CrushTestDef {
   double diameter_m = 0.018;      ///< D; paper 1.8 cm
   bool random_orientation = true; ///< uniform resting angle; else orientation_deg
   double orientation_deg = 0.0;
-  BondStiffness bond;                       ///< kn = ks = 1.5e8 N/m
-  double contact_normal_N_per_m = 1.5e8;    ///< contact spring kn (compliance, displacement)
-  double contact_shear_N_per_m = 1.5e8;     ///< contact spring ks
-  double friction = 0.7;                    ///< between fragments
-  double platen_friction = 0.0;             ///< smooth platens
+  BondStiffness bond;                    ///< kn = ks = 1.5e8 N/m
+  double contact_normal_N_per_m = 1.5e8; ///< contact spring kn (compliance, displacement)
+  double contact_shear_N_per_m = 1.5e8;  ///< contact spring ks
+  BondLoadModel bond_load = BondLoadModel::min_energy; ///< contact forces that load the bonds
+  double friction = 0.7;                               ///< between fragments
+  double platen_friction = 0.0;                        ///< smooth platens
   CrackParams crack;                        ///< K_c = 1 MPa m^0.5, K_0 = 0.3 K_c, A = 0.5, s = 0.1
   double max_travel_ratio = 0.3;            ///< peak cap: platen travel / D
   double min_largest_fragment_ratio = 0.5;  ///< peak cap: largest fragment / initial cells
@@ -86,6 +88,7 @@ struct CrushResult {
   int settle_steps = 0;
   int unconverged_settles = 0;
   int factorizations = 0;
+  double max_equilibrium_residual = 0.0; ///< of the min-energy solves (relative)
   std::vector<CurvePoint> curve;
   std::vector<CrackFailure> failures;
 };

@@ -58,6 +58,7 @@ public:
       point.normal = normal.normalized();
       point.normal_force_N = scale_.toNewtons(impulse->normalImpulses[i] / time_step_box2d_);
       point.tangent_force_N = scale_.toNewtons(impulse->tangentImpulses[i] / time_step_box2d_);
+      point.friction = contact->GetFriction();
       out_.push_back(point);
     }
   }
@@ -239,6 +240,24 @@ std::vector<int> World::aliveFragments() const {
 Pose World::fragmentPose(int fragment) const {
   const b2Body *body = fragments_.at(fragment).body;
   return {def_.scale.toMetres(body->GetPosition()), double(body->GetAngle())};
+}
+
+Vec2 World::fragmentCentre_m(int fragment) const {
+  return def_.scale.toMetres(fragments_.at(fragment).body->GetWorldCenter());
+}
+
+double World::fragmentMass_kg(int fragment) const {
+  const Fragment &f = fragments_.at(fragment);
+  return def_.density_kg_per_m3 * particles_[f.particle].geometry.cellArea_m2() *
+         double(f.cells.size());
+}
+
+bool World::boundaryIsForceControlled(int boundary) const {
+  return boundaries_.at(boundary)->GetType() == b2_dynamicBody;
+}
+
+double World::boundaryMass_kg(int boundary) const {
+  return double(boundaries_.at(boundary)->GetMass()) / def_.scale.box2d_mass_per_kg;
 }
 
 double World::maxStepMotionRatio(double reference_length_m) const {

@@ -45,6 +45,7 @@ struct ContactPoint {
   Vec2 normal; ///< unit, from a to b
   double normal_force_N = 0.0;
   double tangent_force_N = 0.0;
+  double friction = 0.0; ///< Coulomb coefficient of this pair (Box2D's mix)
 };
 
 /// A fragment: a connected set of one particle's cells and the intact bonds between them.
@@ -98,6 +99,12 @@ public:
   int particleCount() const { return int(particles_.size()); }
 
   Pose fragmentPose(int fragment) const;
+  Vec2 fragmentCentre_m(int fragment) const;  ///< centre of mass, world frame
+  double fragmentMass_kg(int fragment) const; ///< per m thickness
+  int boundaryCount() const { return int(boundaries_.size()); }
+  bool boundaryIsForceControlled(int boundary) const;
+  double boundaryForceY_N(int boundary) const { return boundary_force_N_.at(boundary); }
+  double boundaryMass_kg(int boundary) const;
   /// Largest displacement of any fragment in the last step over the given length.
   double maxStepMotionRatio(double reference_length_m) const;
   Vec2 boundaryPosition_m(int boundary) const;

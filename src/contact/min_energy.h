@@ -1,0 +1,74 @@
+// Minimum complementary energy contact forces (DESIGN.md, issue "bond loads
+// that the geometry determines").
+//
+// Rigid contacts leave the forces of a body held by opposed contacts
+// undetermined: Box2D's warm-started solver locks in squeeze that no load asks
+// for. At the geometry Box2D settled, this module chooses the contact forces f
+// that minimise 1/2 f^T C f (C: contact spring compliance) subject to the
+// equilibrium of every body under its external loads, no tension (f_n >= 0) and
+// Coulomb friction (|f_t| <= mu f_n). The problem is strictly convex, so the
+// answer depends on the geometry, the contact set and the springs only, never
+// on Box2D's history. No Box2D in here.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace rc {
+
+/// One contact point between two bodies of the problem (or a body and ground).
+struct EnergyContact {
+  int body_a = -1; ///< balanced body index, or -1 (ground: fixed, no balance)
+  int body_b = -1;
+  Eigen::Vector2d point_m; ///< world frame
+  Eigen::Vector2d normal;  ///< unit, from a to b; force on b = f_n n + f_t t, t = (n_y, -n_x)
+  double friction = 0.0;   ///< Coulomb coefficient mu (0: frictionless)
+  double normal_compliance_m_per_N = 1.0 / 1.5e8;  ///< 1 / contact kn
+  double tangent_compliance_m_per_N = 1.0 / 1.5e8; ///< 1 / contact ks
+};
+
+/// A body whose equilibrium is enforced: force rows x, y (if balance_x), and
+/// the moment about its centre (if balance_moment).
+struct EnergyBody {
+  Eigen::Vector2d centre_m;
+  Eigen::Vector2d external_force_N = Eigen::Vector2d::Zero(); ///< gravity, applied loads
+  double external_moment_N_m = 0.0;                           ///< about centre_m
+  bool balance_x = true;      ///< false for a platen held horizontally by a guide
+  bool balance_moment = true; ///< false for a platen that cannot rotate
+};
+
+struct EnergyProblem {
+  std::vector<EnergyBody> bodies;
+  std::vector<EnergyContact> contacts;
+};
+
+struct MinEnergySettings {
+  /// Weight of the equilibrium rows against the energy, relative (dimensionless
+  /// after scaling by the load and the stiffness): the equilibrium residual is
+  /// about this times the forces. 1e-7 in the prototype.
+  double equilibrium_softness = 1e-9;
+  double tolerance = 1e-12; ///< on the scaled projected gradient
+  int max_iterations = 200;
+};
+
+struct MinEnergyResult {
+  std::vector<double> normal_force_N;  ///< per contact, >= 0
+  std::vector<double> tangent_force_N; ///< per contact, |f_t| <= mu f_n
+  int iterations = 0;
+  bool converged = false;
+  /// Largest force (or moment / reference length) imbalance of a balanced body
+  /// relative to the largest external load: ~ softness where statics is
+  /// feasible, O(1) where no contact forces can balance a body.
+  double equilibrium_residual = 0.0;
+  int contacts_on_cone = 0; ///< sliding-limit contacts (associated friction)
+  int contacts_open = 0;    ///< f_n = 0
+};
+
+/// Solves the problem. start_normal/start_tangent (optional, e.g. Box2D's
+/// forces) only speed it up: the answer does not depend on them.
+MinEnergyResult solveMinEnergy(const EnergyProblem &problem, const MinEnergySettings &settings = {},
+                               const std::vector<double> &start_normal = {},
+                               const std::vector<double> &start_tangent = {});
+
+} // namespace rc

@@ -1,0 +1,36 @@
+// Contact-force models of a settled world: Box2D's raw forces, or the
+// minimum-energy forces of its geometry (contact/min_energy.h).
+#pragma once
+
+#include "contact/min_energy.h"
+#include "world/world.h"
+
+#include <string_view>
+#include <vector>
+
+namespace rc {
+
+/// Where the contact forces that load the bonds come from.
+enum class BondLoadModel {
+  box2d,     ///< Box2D's impulses / dt, as solved (may hold locked-in squeeze)
+  min_energy ///< minimum complementary energy at Box2D's geometry (default once tested)
+};
+bool parseBondLoadModel(std::string_view text, BondLoadModel &out);
+const char *toString(BondLoadModel model);
+
+/// Contact spring stiffnesses, N/m (per m thickness); paper 1.5e8 (crushing), 7e8 (creep).
+struct ContactStiffness {
+  double normal_N_per_m = 1.5e8;
+  double shear_N_per_m = 1.5e8;
+};
+
+/// Replaces the forces of the contact points (same points) by the minimum-energy
+/// forces: every alive fragment and every force-controlled boundary balanced
+/// under gravity and the applied boundary forces; fixed boundaries are ground.
+/// Force-controlled boundaries slide vertically: only their F_y row counts.
+std::vector<ContactPoint> minEnergyContactForces(const World &world,
+                                                 const std::vector<ContactPoint> &contacts,
+                                                 const ContactStiffness &stiffness,
+                                                 MinEnergyResult *report = nullptr);
+
+} // namespace rc

@@ -1,0 +1,188 @@
+#include "contact/min_energy.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace rc;
+using Eigen::Vector2d;
+
+namespace {
+
+// Tolerances: the equilibrium rows are soft with weight 1e-9 (relative), so
+// statics holds to about 1e-9 of the load; 1e-7 leaves room for rounding.
+constexpr double kRelTol = 1e-7;
+
+EnergyContact contact(int a, int b, Vector2d point, Vector2d normal, double mu = 0.0,
+                      double compliance = 1.0 / 1.5e8) {
+  EnergyContact c;
+  c.body_a = a;
+  c.body_b = b;
+  c.point_m = point;
+  c.normal = normal.normalized();
+  c.friction = mu;
+  c.normal_compliance_m_per_N = c.tangent_compliance_m_per_N = compliance;
+  return c;
+}
+
+EnergyBody body(Vector2d centre, Vector2d force = Vector2d::Zero()) {
+  EnergyBody b;
+  b.centre_m = centre;
+  b.external_force_N = force;
+  return b;
+}
+
+EnergyBody platen(Vector2d centre, double load_N) {
+  EnergyBody b = body(centre, Vector2d(0.0, -load_N));
+  b.balance_x = false; // guided
+  b.balance_moment = false;
+  return b;
+}
+
+} // namespace
+
+TEST(MinEnergy, ColumnUnderAPlatenCarriesExactlyThePlatenLoad) {
+  // Ground, three stacked bodies (two contacts per interface at x = +-2 mm),
+  // platen load P on top: every contact carries P/2 by symmetry.
+  const double P = 1e5, a = 2e-3, h = 0.01;
+  EnergyProblem problem;
+  for (int k = 0; k < 3; ++k) problem.bodies.push_back(body({0.0, (k + 0.5) * h}));
+  problem.bodies.push_back(platen({0.0, 3.5 * h}, P));
+  for (int k = 0; k < 4; ++k)
+    for (double x : {-a, a}) problem.contacts.push_back(contact(k - 1, k, {x, k * h}, {0, 1}, 0.7));
+  const MinEnergyResult r = solveMinEnergy(problem);
+  ASSERT_TRUE(r.converged);
+  for (std::size_t i = 0; i < problem.contacts.size(); ++i) {
+    EXPECT_NEAR(r.normal_force_N[i], P / 2, kRelTol * P) << i;
+    EXPECT_NEAR(r.tangent_force_N[i], 0.0, kRelTol * P) << i;
+  }
+  EXPECT_LT(r.equilibrium_residual, 1e-7);
+}
+
+TEST(MinEnergy, WedgedBodyLosesItsLockedInSqueeze) {
+  // The middle body of a column is also held between two walls; Box2D-like
+  // start forces squeeze it with 4 P sideways. Nothing needs that squeeze, so
+  // the minimum-energy forces drop it to zero while the column carries P.
+  const double P = 1e5, h = 0.01;
+  EnergyProblem problem;
+  problem.bodies = {body({0, 0.5 * h}), platen({0, 1.5 * h}, P)};
+  problem.contacts = {contact(-1, 0, {0, 0}, {0, 1}), contact(0, 1, {0, h}, {0, 1}),
+                      contact(-1, 0, {-0.005, 0.5 * h}, {1, 0}),
+                      contact(-1, 0, {0.005, 0.5 * h}, {-1, 0})};
+  const std::vector<double> start_n = {P, P, 4 * P, 4 * P}, start_t = {0, 0, 0, 0};
+  const MinEnergyResult r = solveMinEnergy(problem, {}, start_n, start_t);
+  ASSERT_TRUE(r.converged);
+  EXPECT_NEAR(r.normal_force_N[0], P, kRelTol * P);
+  EXPECT_NEAR(r.normal_force_N[1], P, kRelTol * P);
+  EXPECT_NEAR(r.normal_force_N[2], 0.0, kRelTol * P);
+  EXPECT_NEAR(r.normal_force_N[3], 0.0, kRelTol * P);
+}
+
+TEST(MinEnergy, ThreeSpringsShareTheLoadAsCompatibilityRequires) {
+  // A rigid body on three contact springs of different stiffness under an
+  // eccentric load: the answer is the compatible one, f_i = k_i (d + t x_i),
+  // with sum f_i = P and sum f_i x_i = P x0.
+  const double P = 2e4, x0 = 0.7e-3;
+  const double xs[3] = {-2e-3, 0.5e-3, 3e-3}, ks[3] = {1e8, 3e8, 2e8};
+  EnergyProblem problem;
+  problem.bodies = {body({0, 0.005}, {0, -P})};
+  problem.bodies[0].external_moment_N_m = x0 * -P; // load applied at (x0, y_c)
+  for (int i = 0; i < 3; ++i)
+    problem.contacts.push_back(contact(-1, 0, {xs[i], 0}, {0, 1}, 0.5, 1.0 / ks[i]));
+  const MinEnergyResult r = solveMinEnergy(problem);
+  ASSERT_TRUE(r.converged);
+  double s0 = 0, s1 = 0, s2 = 0;
+  for (int i = 0; i < 3; ++i) {
+    s0 += ks[i];
+    s1 += ks[i] * xs[i];
+    s2 += ks[i] * xs[i] * xs[i];
+  }
+  // [s0 s1; s1 s2] [d; t] = [P; P x0]
+  const double det = s0 * s2 - s1 * s1;
+  const double d = (P * s2 - s1 * P * x0) / det, t = (s0 * P * x0 - s1 * P) / det;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(r.normal_force_N[i], ks[i] * (d + t * xs[i]), kRelTol * P) << i;
+    EXPECT_NEAR(r.tangent_force_N[i], 0.0, kRelTol * P);
+  }
+}
+
+TEST(MinEnergy, BlockOnAnInclineHoldsUpToTheFrictionLimit) {
+  const double W = 1e3, mu = 0.5;
+  for (double ratio : {0.6, 1.0}) { // tan(phi) / mu
+    const double phi = std::atan(ratio * mu);
+    const Vector2d n(-std::sin(phi), std::cos(phi));
+    EnergyProblem problem;
+    problem.bodies = {body({0, 0}, {0, -W})};
+    problem.bodies[0].balance_moment = false;
+    problem.contacts = {contact(-1, 0, {0, 0}, n, mu)};
+    const MinEnergyResult r = solveMinEnergy(problem);
+    ASSERT_TRUE(r.converged);
+    EXPECT_NEAR(r.normal_force_N[0], W * std::cos(phi), kRelTol * W);
+    // t = (n_y, -n_x) points up the slope; friction holds the block there.
+    EXPECT_NEAR(r.tangent_force_N[0], W * std::sin(phi), kRelTol * W);
+    EXPECT_LE(std::abs(r.tangent_force_N[0]), mu * r.normal_force_N[0] * (1 + 1e-9));
+    EXPECT_LT(r.equilibrium_residual, 1e-7);
+  }
+  // Beyond the limit no contact force can hold it: the residual says so and
+  // the contact sits on the cone.
+  const double phi = std::atan(1.5 * mu);
+  EnergyProblem problem;
+  problem.bodies = {body({0, 0}, {0, -W})};
+  problem.bodies[0].balance_moment = false;
+  problem.contacts = {contact(-1, 0, {0, 0}, {-std::sin(phi), std::cos(phi)}, mu)};
+  const MinEnergyResult r = solveMinEnergy(problem);
+  EXPECT_GT(r.equilibrium_residual, 1e-3);
+  EXPECT_NEAR(std::abs(r.tangent_force_N[0]), mu * r.normal_force_N[0], 1e-9 * W);
+}
+
+TEST(MinEnergy, NoTensionOpensAContact) {
+  // Load far outside the two supports of a body: the far contact would need
+  // tension; it opens instead, and the body can only be balanced with a residual.
+  const double P = 1e3;
+  EnergyProblem problem;
+  problem.bodies = {body({0, 0.005}, {0, -P})};
+  problem.bodies[0].external_moment_N_m = 1e-3 * -P; // load at x = 1 mm, inside
+  problem.contacts = {contact(-1, 0, {-2e-3, 0}, {0, 1}), contact(-1, 0, {2e-3, 0}, {0, 1})};
+  MinEnergyResult r = solveMinEnergy(problem);
+  EXPECT_NEAR(r.normal_force_N[0], 0.25 * P, kRelTol * P); // lever rule
+  EXPECT_NEAR(r.normal_force_N[1], 0.75 * P, kRelTol * P);
+  problem.bodies[0].external_moment_N_m = 3e-3 * -P; // load at x = 3 mm, outside
+  r = solveMinEnergy(problem);
+  EXPECT_GE(r.normal_force_N[0], 0.0);
+  EXPECT_EQ(r.contacts_open, 1);
+  EXPECT_GT(r.equilibrium_residual, 1e-3);
+}
+
+TEST(MinEnergy, AnswerDoesNotDependOnTheStart) {
+  // A small frictional packing-like problem, solved from different start forces.
+  const double P = 5e4;
+  EnergyProblem problem;
+  problem.bodies = {body({-0.004, 0.004}), body({0.004, 0.004}), body({0.0, 0.011}),
+                    platen({0, 0.02}, P)};
+  problem.contacts = {
+      contact(-1, 0, {-0.006, 0}, {0, 1}, 0.7),
+      contact(-1, 0, {-0.002, 0}, {0, 1}, 0.7),
+      contact(-1, 1, {0.002, 0}, {0, 1}, 0.7),
+      contact(-1, 1, {0.006, 0}, {0, 1}, 0.7),
+      contact(0, 1, {0, 0.004}, {1, 0}, 0.7),
+      contact(0, 2, {-0.002, 0.008}, {0.5, 0.8}, 0.7),
+      contact(1, 2, {0.002, 0.008}, {-0.5, 0.8}, 0.7),
+      contact(2, 3, {-0.001, 0.015}, {0, 1}, 0.0),
+      contact(2, 3, {0.001, 0.015}, {0, 1}, 0.0),
+  };
+  const MinEnergyResult cold = solveMinEnergy(problem);
+  ASSERT_TRUE(cold.converged);
+  for (int seed = 1; seed < 6; ++seed) {
+    std::vector<double> n, t;
+    for (std::size_t i = 0; i < problem.contacts.size(); ++i) {
+      n.push_back(P * std::fmod(0.37 * seed * (i + 1), 3.0));
+      t.push_back(P * (std::fmod(0.11 * seed * (i + 2), 1.0) - 0.5));
+    }
+    const MinEnergyResult warm = solveMinEnergy(problem, {}, n, t);
+    ASSERT_TRUE(warm.converged);
+    for (std::size_t i = 0; i < problem.contacts.size(); ++i) {
+      EXPECT_NEAR(warm.normal_force_N[i], cold.normal_force_N[i], 1e-8 * P);
+      EXPECT_NEAR(warm.tangent_force_N[i], cold.tangent_force_N[i], 1e-8 * P);
+    }
+  }
+}
