@@ -2,6 +2,17 @@
 
 namespace rc {
 
+const BondNetwork &BondLoadSolver::network(const World &world, int fragment_id) {
+  auto &network = networks_[fragment_id];
+  if (!network) {
+    const Fragment &fragment = world.fragments()[fragment_id];
+    network = std::make_unique<BondNetwork>(world.particle(fragment.particle).geometry,
+                                            fragment.cells, fragment.bonds, stiffness_);
+    factorizations_ += network->factorizationCount();
+  }
+  return *network;
+}
+
 std::vector<FragmentBondForces> BondLoadSolver::solve(const World &world,
                                                       const std::vector<ContactPoint> &contacts,
                                                       double force_factor, double gravity_factor) {
@@ -30,12 +41,7 @@ std::vector<FragmentBondForces> BondLoadSolver::solve(const World &world,
     const Fragment &fragment = world.fragments()[id];
     if (fragment.bonds.empty()) continue;
     const Particle &particle = world.particle(fragment.particle);
-    auto &network = networks_[id];
-    if (!network) {
-      network = std::make_unique<BondNetwork>(particle.geometry, fragment.cells, fragment.bonds,
-                                              stiffness_);
-      factorizations_ += network->factorizationCount();
-    }
+    const BondNetwork &fragment_network = network(world, id);
     std::vector<CellLoad> cell_loads = loads[id];
     const Vec2 gravity = world.def().gravity_m_per_s2;
     if (gravity_factor != 0.0 && gravity.squaredNorm() > 0.0) {
@@ -47,9 +53,9 @@ std::vector<FragmentBondForces> BondLoadSolver::solve(const World &world,
     }
     FragmentBondForces entry;
     entry.fragment = id;
-    entry.bonds = network->bonds();
-    entry.forces = network->solve(cell_loads);
-    entry.energy_J = network->energy_J(entry.forces);
+    entry.bonds = fragment_network.bonds();
+    entry.forces = fragment_network.solve(cell_loads);
+    entry.energy_J = fragment_network.energy_J(entry.forces);
     result.push_back(std::move(entry));
   }
   return result;

@@ -32,6 +32,9 @@ public:
                                         const std::vector<ContactPoint> &contacts,
                                         double force_factor, double gravity_factor);
 
+  /// The (cached) network of an alive fragment with bonds.
+  const BondNetwork &network(const World &world, int fragment);
+
   /// Factorizations done so far (one per fragment topology).
   int factorizationCount() const { return factorizations_; }
 

@@ -113,24 +113,17 @@ std::vector<BondForce> BondNetwork::solve(const std::vector<CellLoad> &loads) co
   const Vec2 accel0 = net_force / cell_count;
   const double alpha = net_moment / polar;
 
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(kDofsPerCell * (cell_count - 1));
-  auto addToCell = [&](int local, const Vec2 &force, double moment) {
-    if (local == 0) return;
-    const int base = kDofsPerCell * (local - 1);
-    rhs[base] += force.x();
-    rhs[base + 1] += force.y();
-    rhs[base + 2] += moment / r;
-  };
-  for (const CellLoad &load : loads) {
-    const int local = local_index_.at(load.cell);
-    if (local < 0) throw std::invalid_argument("load on a cell outside the fragment");
-    const Vec2 arm = load.point_m - cluster.cell_centres_m[load.cell];
-    addToCell(local, load.force_N, arm.x() * load.force_N.y() - arm.y() * load.force_N.x());
-  }
+  std::vector<CellLoad> relieved = loads;
   for (int local = 0; local < cell_count; ++local) {
-    const Vec2 offset = cluster.cell_centres_m[cells_[local]] - centroid;
-    addToCell(local, -(accel0 + alpha * perp(offset)), -alpha * inertia_per_mass);
+    const Vec2 centre = cluster.cell_centres_m[cells_[local]];
+    const Vec2 body_force = -(accel0 + alpha * perp(centre - centroid));
+    relieved.push_back({cells_[local], body_force, centre});
+    // The cell's own rotational inertia: a couple, as two opposite forces r apart.
+    const double couple = -alpha * inertia_per_mass;
+    relieved.push_back({cells_[local], Vec2(0.0, couple / r), centre + Vec2(r, 0.0)});
+    relieved.push_back({cells_[local], Vec2(0.0, -couple / r), centre});
   }
+  const Eigen::VectorXd rhs = loadVector(relieved);
 
   const Eigen::VectorXd displacement = solver_.solve(rhs);
   auto dofValue = [&](int local, int k) {
@@ -151,6 +144,32 @@ std::vector<BondForce> BondNetwork::solve(const std::vector<CellLoad> &loads) co
     forces[i].shear_N = stiffness_.shear_N_per_m * project(bondTangent(bond.normal));
   }
   return forces;
+}
+
+Eigen::VectorXd BondNetwork::loadVector(const std::vector<CellLoad> &loads) const {
+  const ClusterGeometry &cluster = *cluster_;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(kDofsPerCell * (int(cells_.size()) - 1));
+  for (const CellLoad &load : loads) {
+    const int local = local_index_.at(load.cell);
+    if (local < 0) throw std::invalid_argument("load on a cell outside the fragment");
+    if (local == 0) continue; // the held cell takes it
+    const Vec2 arm = load.point_m - cluster.cell_centres_m[load.cell];
+    const int base = kDofsPerCell * (local - 1);
+    rhs[base] += load.force_N.x();
+    rhs[base + 1] += load.force_N.y();
+    rhs[base + 2] +=
+        (arm.x() * load.force_N.y() - arm.y() * load.force_N.x()) / cluster.cell_radius_m;
+  }
+  return rhs;
+}
+
+Eigen::MatrixXd BondNetwork::compliance(const std::vector<CellLoad> &unit_loads) const {
+  const int n = int(unit_loads.size());
+  Eigen::MatrixXd result = Eigen::MatrixXd::Zero(n, n);
+  if (cells_.size() < 2 || n == 0) return result;
+  Eigen::MatrixXd columns(kDofsPerCell * (int(cells_.size()) - 1), n);
+  for (int j = 0; j < n; ++j) columns.col(j) = loadVector({unit_loads[j]});
+  return columns.transpose() * solver_.solve(columns);
 }
 
 double BondNetwork::energy_J(const std::vector<BondForce> &forces) const {

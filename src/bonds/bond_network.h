@@ -47,6 +47,12 @@ public:
   /// acceleration field of the fragment, applied as body force on the cells.
   std::vector<BondForce> solve(const std::vector<CellLoad> &loads) const;
 
+  /// Compliance of the network between load points, m/N: entry (i, j) is the
+  /// displacement along unit load i under unit load j (directions and points
+  /// in the particle frame). Exact for self-equilibrated combinations of the
+  /// loads, which is how the contact-force solve uses it.
+  Eigen::MatrixXd compliance(const std::vector<CellLoad> &unit_loads) const;
+
   /// Complementary energy of the bonds for these forces, J per m thickness.
   double energy_J(const std::vector<BondForce> &forces) const;
 
@@ -56,6 +62,8 @@ public:
   int factorizationCount() const { return factorizations_; }
 
 private:
+  Eigen::VectorXd loadVector(const std::vector<CellLoad> &loads) const;
+
   const ClusterGeometry *cluster_;
   std::vector<int> cells_;
   std::vector<int> bonds_;

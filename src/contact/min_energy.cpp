@@ -138,6 +138,26 @@ MinEnergyResult solveMinEnergy(const EnergyProblem &problem, const MinEnergySett
       }
     }
   }
+  for (const EnergyCompliance &coupling : problem.couplings) {
+    const int n = int(coupling.contact.size());
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const double g = coupling.compliance_m_per_N(j, k) * coupling.sign[j] * coupling.sign[k] /
+                         compliance_ref;
+        if (g == 0.0) continue;
+        const int cj = coupling.contact[j], ck = coupling.contact[k];
+        for (int vj = 0; vj < vars.count[cj]; ++vj)
+          for (int vk = 0; vk < vars.count[ck]; ++vk) {
+            double fn_j, ft_j, fn_k, ft_k;
+            forceMap(cj, vj, fn_j, ft_j);
+            forceMap(ck, vk, fn_k, ft_k);
+            const double dj = coupling.component[j] == 0 ? fn_j : ft_j;
+            const double dk = coupling.component[k] == 0 ? fn_k : ft_k;
+            if (dj != 0.0 && dk != 0.0)
+              energy_entries.emplace_back(vars.first[cj] + vj, vars.first[ck] + vk, g * dj * dk);
+          }
+      }
+  }
   qp.energy.resize(vars.total, vars.total);
   qp.energy.setFromTriplets(energy_entries.begin(), energy_entries.end());
   qp.equilibrium.resize(rows, vars.total);

@@ -38,9 +38,20 @@ struct EnergyBody {
   bool balance_moment = true; ///< false for a platen that cannot rotate
 };
 
+/// Compliance that couples contact force components, e.g. an elastic fragment
+/// between its contacts: energy 1/2 c^T G c with c_j = sign_j * (f_n or f_t of
+/// contact_j), sign_j = +1 where the body is side b of the contact, -1 for side a.
+struct EnergyCompliance {
+  std::vector<int> contact;
+  std::vector<int> component; ///< 0: normal, 1: tangent
+  std::vector<double> sign;
+  Eigen::MatrixXd compliance_m_per_N; ///< symmetric positive semi-definite
+};
+
 struct EnergyProblem {
   std::vector<EnergyBody> bodies;
   std::vector<EnergyContact> contacts;
+  std::vector<EnergyCompliance> couplings; ///< optional, e.g. fragment bond networks
 };
 
 struct MinEnergySettings {

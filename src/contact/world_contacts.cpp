@@ -19,6 +19,7 @@ const char *toString(BondLoadModel model) {
 std::vector<ContactPoint> minEnergyContactForces(const World &world,
                                                  const std::vector<ContactPoint> &contacts,
                                                  const ContactStiffness &stiffness,
+                                                 BondLoadSolver *fragment_compliance,
                                                  MinEnergyResult *report) {
   const Vec2 gravity = world.def().gravity_m_per_s2;
   EnergyProblem problem;
@@ -58,6 +59,34 @@ std::vector<ContactPoint> minEnergyContactForces(const World &world,
     problem.contacts.push_back(contact);
     start_normal.push_back(c.normal_force_N);
     start_tangent.push_back(c.tangent_force_N);
+  }
+  if (fragment_compliance) {
+    // Per fragment: unit loads along n and t at each of its contact points.
+    std::vector<EnergyCompliance> by_fragment(world.fragments().size());
+    std::vector<std::vector<CellLoad>> unit_loads(world.fragments().size());
+    for (std::size_t i = 0; i < contacts.size(); ++i) {
+      const ContactPoint &c = contacts[i];
+      const Vec2 tangent(c.normal.y(), -c.normal.x());
+      for (const auto &[ref, sign] : {std::pair{c.a, -1.0}, std::pair{c.b, 1.0}}) {
+        if (ref.fragment < 0 || world.fragments()[ref.fragment].bonds.empty()) continue;
+        const Pose pose = world.fragmentPose(ref.fragment);
+        for (int component = 0; component < 2; ++component) {
+          EnergyCompliance &block = by_fragment[ref.fragment];
+          block.contact.push_back(int(i));
+          block.component.push_back(component);
+          block.sign.push_back(sign);
+          const Vec2 direction = component == 0 ? c.normal : tangent;
+          unit_loads[ref.fragment].push_back({ref.cell, pose.rotateToParticle(direction),
+                                              pose.rotateToParticle(c.point_m - pose.position_m)});
+        }
+      }
+    }
+    for (std::size_t f = 0; f < by_fragment.size(); ++f) {
+      if (by_fragment[f].contact.empty()) continue;
+      by_fragment[f].compliance_m_per_N =
+          fragment_compliance->network(world, int(f)).compliance(unit_loads[f]);
+      problem.couplings.push_back(std::move(by_fragment[f]));
+    }
   }
   const MinEnergyResult result = solveMinEnergy(problem, {}, start_normal, start_tangent);
   std::vector<ContactPoint> out = contacts;

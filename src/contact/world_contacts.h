@@ -2,6 +2,7 @@
 // minimum-energy forces of its geometry (contact/min_energy.h).
 #pragma once
 
+#include "bonds/bond_loads.h"
 #include "contact/min_energy.h"
 #include "world/world.h"
 
@@ -28,9 +29,13 @@ struct ContactStiffness {
 /// forces: every alive fragment and every force-controlled boundary balanced
 /// under gravity and the applied boundary forces; fixed boundaries are ground.
 /// Force-controlled boundaries slide vertically: only their F_y row counts.
+/// With fragment_compliance, each fragment's bond network adds its compliance
+/// between its contact points (the Schur complement of its elastic solve), so
+/// the forces are those of elastic fragments on contact springs.
 std::vector<ContactPoint> minEnergyContactForces(const World &world,
                                                  const std::vector<ContactPoint> &contacts,
                                                  const ContactStiffness &stiffness,
+                                                 BondLoadSolver *fragment_compliance = nullptr,
                                                  MinEnergyResult *report = nullptr);
 
 } // namespace rc

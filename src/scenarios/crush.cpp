@@ -141,8 +141,9 @@ UnitLoadState CrushTest::settleAndEvaluate() {
   std::vector<ContactPoint> contacts = world_.contacts();
   if (def_.bond_load == BondLoadModel::min_energy) {
     MinEnergyResult report;
-    contacts = minEnergyContactForces(
-        world_, contacts, {def_.contact_normal_N_per_m, def_.contact_shear_N_per_m}, &report);
+    contacts = minEnergyContactForces(world_, contacts,
+                                      {def_.contact_normal_N_per_m, def_.contact_shear_N_per_m},
+                                      def_.fragment_compliance ? &bond_loads_ : nullptr, &report);
     result_.max_equilibrium_residual =
         std::max(result_.max_equilibrium_residual, report.equilibrium_residual);
   }

@@ -44,6 +44,8 @@ std::vector<ParamSpec> crushParams() {
                   d.platen_friction, 0.0, 10.0),
       choiceParam("contact.bond_load", "contact forces that load the bonds", toString(d.bond_load),
                   {"box2d", "min_energy"}),
+      flagParam("contact.fragment_compliance",
+                "min_energy: add each fragment's bond-network compliance", d.fragment_compliance),
       numberParam("crack.A", "", "maximum crack length ratio l_max/d", c.max_length_ratio_A, 0.0,
                   1.0),
       numberParam("crack.s", "", "standard deviation of l/d", c.length_ratio_sd_s, 0.0, 1.0),
@@ -284,6 +286,7 @@ CrushTestDef crushTestDef(const ParamSet &p) {
   d.contact_shear_N_per_m = p.number("contact.ks_N_per_m");
   d.friction = p.number("contact.friction");
   parseBondLoadModel(p.text("contact.bond_load"), d.bond_load);
+  d.fragment_compliance = p.flag("contact.fragment_compliance");
   d.platen_friction = p.number("contact.platen_friction");
   CrackParams &c = d.crack;
   c.max_length_ratio_A = p.number("crack.A");
