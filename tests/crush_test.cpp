@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 using namespace rc;
@@ -57,7 +58,11 @@ TEST(Crush, CellsAreConservedAndTheCurveMovesForward) {
     ASSERT_FALSE(r.curve.empty());
     for (std::size_t i = 1; i < r.curve.size(); ++i)
       EXPECT_GE(r.curve[i].displacement_m, r.curve[i - 1].displacement_m - 1e-15);
-    EXPECT_LE(r.curve.back().displacement_m, def.max_travel_ratio * def.diameter_m * (1 + 1e-12));
+    const std::set<std::string> reasons = {"largest fragment below cap", "travel cap", "jammed",
+                                           "failure cap", "no load path"};
+    EXPECT_TRUE(reasons.count(r.stop_reason)) << r.stop_reason;
+    // The curve ends at its largest load or after a drop, never above the peak.
+    for (const CurvePoint &p : r.curve) EXPECT_LE(p.force_N_per_m, r.peak_force_N_per_m);
     int pieces = 1;
     for (const CrackFailure &f : r.failures) pieces += f.pieces - 1;
     EXPECT_EQ(pieces, r.fragments);

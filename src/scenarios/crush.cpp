@@ -266,31 +266,37 @@ CrushResult CrushTest::run(const std::string &vtk_prefix) {
       result_.stop_reason = "no load path";
       break;
     }
+    // The travel cap counts the rigid travel only: the elastic shortening c P
+    // of rigid cells is bookkeeping and does not move the geometry.
     const double rigid_travel_m = first_gap_m - state.rigid_gap_m;
-    if (rigid_travel_m > displacement_m) {
+    const bool gave_way = rigid_travel_m > displacement_m;
+    if (gave_way) {
       // The fragments gave way: the load falls to zero while the platen closes in.
       record(displacement_m, 0.0, "drop");
       displacement_m = rigid_travel_m;
     }
-    if (displacement_m >= max_travel_m) {
-      record(displacement_m, 0.0, "cap");
+    const double current_load = (displacement_m - rigid_travel_m) / state.compliance_m_per_N;
+    if (!first) record(displacement_m, current_load, gave_way ? "contact" : "drop");
+    if (rigid_travel_m >= max_travel_m) {
       result_.stop_reason = "travel cap";
       break;
     }
-    const double current_load = (displacement_m - rigid_travel_m) / state.compliance_m_per_N;
-    if (!first) record(displacement_m, current_load, "drop");
-
-    const double critical_load =
-        state.cracks.empty() ? kInfinity : state.cracks.front().critical_load_N_per_m;
+    if (state.cracks.empty()) {
+      // Every intact crack is closed (or unloaded): no load fails this geometry.
+      result_.stop_reason = "jammed";
+      break;
+    }
+    const double critical_load = state.cracks.front().critical_load_N_per_m;
+    if (result_.peak_force_N_per_m > 0.0 &&
+        critical_load > def_.jam_load_ratio * result_.peak_force_N_per_m) {
+      // The rigid, unbreakable cells route the load around the bonds: the
+      // skeleton that is left would carry far more than the particle did.
+      result_.stop_reason = "jammed";
+      break;
+    }
     double load = current_load;
     if (critical_load > current_load) {
-      const double travel_at_critical = rigid_travel_m + critical_load * state.compliance_m_per_N;
-      if (travel_at_critical > max_travel_m) {
-        record(max_travel_m, (max_travel_m - rigid_travel_m) / state.compliance_m_per_N, "cap");
-        result_.stop_reason = state.cracks.empty() ? "no crack can fail; travel cap" : "travel cap";
-        break;
-      }
-      displacement_m = travel_at_critical;
+      displacement_m = rigid_travel_m + critical_load * state.compliance_m_per_N;
       load = critical_load;
       record(displacement_m, load, "crack");
     }

@@ -34,12 +34,15 @@ struct CrushTestDef {
   double contact_normal_N_per_m = 1.5e8; ///< contact spring kn (compliance, displacement)
   double contact_shear_N_per_m = 1.5e8;  ///< contact spring ks
   BondLoadModel bond_load = BondLoadModel::min_energy; ///< contact forces that load the bonds
-  bool fragment_compliance = true;          ///< min_energy: elastic fragments, not rigid ones
-  double friction = 0.7;                    ///< between fragments
-  double platen_friction = 0.0;             ///< smooth platens
-  CrackParams crack;                        ///< K_c = 1 MPa m^0.5, K_0 = 0.3 K_c, A = 0.5, s = 0.1
-  double max_travel_ratio = 0.3;            ///< peak cap: platen travel / D
-  double min_largest_fragment_ratio = 0.5;  ///< peak cap: largest fragment / initial cells
+  bool fragment_compliance = true;         ///< min_energy: elastic fragments, not rigid ones
+  double friction = 0.7;                   ///< between fragments
+  double platen_friction = 0.0;            ///< smooth platens
+  CrackParams crack;                       ///< K_c = 1 MPa m^0.5, K_0 = 0.3 K_c, A = 0.5, s = 0.1
+  double max_travel_ratio = 0.3;           ///< peak cap: rigid platen travel / D
+  double min_largest_fragment_ratio = 0.5; ///< peak cap: largest fragment / initial cells
+  /// Peak cap for jammed fragments: stop when the next failure needs more than
+  /// this times the largest load carried so far.
+  double jam_load_ratio = 2.0;
   double local_breakage_max_fraction = 0.2; ///< chip if smallest piece <= this share of cells
   int max_failures = 500;                   ///< safety cap on crack failures per particle
   WorldDef world;                           ///< numerical world set-up (gravity 0 here)

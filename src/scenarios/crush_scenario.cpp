@@ -68,11 +68,14 @@ std::vector<ParamSpec> crushParams() {
       integerParam("test.particles", "particles per diameter", 30, 1, 100000),
       listParam("test.size_series_m", "m",
                 "diameters of a size series (empty: particle.diameter_m)", {}, 1e-4, 10.0),
-      numberParam("test.max_travel_ratio", "", "peak cap: platen travel / D", d.max_travel_ratio,
-                  1e-3, 1.0),
+      numberParam("test.max_travel_ratio", "", "peak cap: rigid platen travel / D",
+                  d.max_travel_ratio, 1e-3, 1.0),
       numberParam("test.min_largest_fragment_ratio", "",
                   "peak cap: largest fragment / initial cells", d.min_largest_fragment_ratio, 0.0,
                   1.0),
+      numberParam("test.jam_load_ratio", "",
+                  "peak cap: stop when the next failure needs more than this times the peak so far",
+                  d.jam_load_ratio, 1.0, 1e6),
       numberParam("test.local_breakage_max_fraction", "",
                   "chip (local breakage) if the smallest piece holds at most this share of cells",
                   d.local_breakage_max_fraction, 0.0, 0.5),
@@ -306,6 +309,7 @@ CrushTestDef crushTestDef(const ParamSet &p) {
                     c.threshold_Pa_sqrt_m, c.toughness_Pa_sqrt_m));
   d.max_travel_ratio = p.number("test.max_travel_ratio");
   d.min_largest_fragment_ratio = p.number("test.min_largest_fragment_ratio");
+  d.jam_load_ratio = p.number("test.jam_load_ratio");
   d.local_breakage_max_fraction = p.number("test.local_breakage_max_fraction");
   d.max_failures = int(p.integer("test.max_failures"));
   d.world.time_step_s = p.number("numerics.time_step_s");
