@@ -134,3 +134,19 @@ TEST(CrushCli, BadInputFailsWithoutACompleteResult) {
   EXPECT_EQ(runCli("run /nonexistent.toml --out " + out.string()), 2);
   EXPECT_NE(runCli("run"), 0);
 }
+
+TEST(Crush, StrengthScalesAsTheInverseSquareRootOfSizeForOneDraw) {
+  // Cells and cracks scale with D, so every K scales as sigma sqrt(D): the same
+  // draw at 4 D has half the first-crack strength. Box2D's tolerances are
+  // absolute (mm), so the resting pose differs by a little: 3 % tolerance.
+  CrushTestDef small;
+  small.random_orientation = false;
+  small.orientation_deg = 17.0;
+  CrushTestDef large = small;
+  large.diameter_m = 4.0 * small.diameter_m;
+  for (std::uint64_t stream = 0; stream < 3; ++stream) {
+    const CrushResult a = crushParticle(small, 9, stream), b = crushParticle(large, 9, stream);
+    ASSERT_TRUE(a.cracked && b.cracked);
+    EXPECT_NEAR(b.first_crack_strength_Pa / a.first_crack_strength_Pa, 0.5, 0.015) << stream;
+  }
+}

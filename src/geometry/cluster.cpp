@@ -94,7 +94,7 @@ ClusterGeometry makeCluster(std::string_view shape_name, double diameter_m, Cell
   cluster.shape_name = shape->name;
   cluster.cell_shape = cell_shape;
   cluster.diameter_m = diameter_m;
-  cluster.cell_radius_m = diameter_m / 18.0;
+  cluster.cell_radius_m = cellRadiusForDiameter_m(diameter_m);
   const double spacing = 2.0 * cluster.cell_radius_m;
 
   // Axial lattice coordinates (q, row): centre = spacing (q + row/2, row sqrt(3)/2).

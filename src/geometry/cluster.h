@@ -43,6 +43,11 @@ struct ClusterGeometry {
   std::vector<Vec2> hexagonOutline_m(int cell) const;
 };
 
+/// Cell radius of a cluster of diameter D: r = D/18 (the 61-cell patch is 9 cells across).
+constexpr double cellRadiusForDiameter_m(double diameter_m) {
+  return diameter_m / 18.0;
+}
+
 /// Names of the cluster shapes: the full 61-cell patch and four angular shapes
 /// cut from it (53, 45, 37 and 29 cells) after the paper's Fig. 3.
 const std::vector<std::string> &clusterShapeNames();

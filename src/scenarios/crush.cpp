@@ -46,6 +46,9 @@ private:
   static WorldDef worldDef(const CrushTestDef &def) {
     WorldDef world = def.world;
     world.friction = def.friction;
+    // One particle size per scene: tie Box2D's unit to the cell radius so that
+    // its absolute tolerances scale with D and the size effect is not polluted.
+    world.scale = Scale::perCellRadius(cellRadiusForDiameter_m(def.diameter_m));
     return world;
   }
   void build();

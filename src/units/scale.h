@@ -2,7 +2,10 @@
 //
 // Box2D 2.4.1 compiles its tolerances for 1 unit = 1 m (linear slop 5 mm, skin
 // 10 mm); an 18 mm cluster would be below its resolution. Box2D therefore works
-// in millimetres. Mass is scaled too: only a dt^2 matters for quasi-static
+// in millimetres by default (a 1 mm cell radius is 1 unit). A scene of one
+// particle size may instead tie the unit to its cell radius, so that Box2D's
+// absolute tolerances scale with the particle and runs at different sizes are
+// exactly similar. Mass is scaled too: only a dt^2 matters for quasi-static
 // equilibrium, so the Box2D mass per area is a free numerical choice, and the
 // forces Box2D reports are converted back with the same factors.
 #pragma once
@@ -15,12 +18,19 @@ namespace rc {
 
 /// Converts between SI (m, kg per m thickness, N per m thickness, s) and Box2D units.
 struct Scale {
-  static constexpr double box2d_units_per_metre = 1000.0; ///< Box2D length unit = 1 mm
+  double box2d_units_per_metre = 1000.0; ///< 1000: Box2D length unit = 1 mm
   /// Box2D mass units per kg (per metre of thickness). A numerical choice: mass
   /// scaling leaves quasi-static answers unchanged.
   double box2d_mass_per_kg = 1.0;
   /// Box2D time units per second of numerical time (not creep time).
   double box2d_time_per_second = 1.0;
+
+  /// The scale whose length unit is the given cell radius (1 unit = r).
+  static Scale perCellRadius(double cell_radius_m) {
+    Scale scale;
+    scale.box2d_units_per_metre = 1.0 / cell_radius_m;
+    return scale;
+  }
 
   double toBox2dLength(double length_m) const { return length_m * box2d_units_per_metre; }
   double toMetres(double length_box2d) const { return length_box2d / box2d_units_per_metre; }
