@@ -32,6 +32,7 @@ add_library(rockcreep_engine STATIC
   src/world/world.cpp
   src/contact/min_energy.cpp
   src/contact/world_contacts.cpp
+  src/creep/creep_clock.cpp
   src/scenarios/params.cpp
   src/scenarios/crush.cpp
   src/scenarios/crush_scenario.cpp
@@ -63,6 +64,7 @@ if(ROCKCREEP_BUILD_TESTS)
     tests/params_test.cpp
     tests/crush_test.cpp
     tests/min_energy_test.cpp
+    tests/creep_clock_test.cpp
   )
   target_link_libraries(rockcreep_tests PRIVATE rockcreep::engine GTest::gtest_main)
   target_compile_definitions(rockcreep_tests PRIVATE
