@@ -24,11 +24,13 @@ add_compile_options(-Wall -Wextra -ffp-contract=off)
 
 add_library(rockcreep_engine STATIC
   src/geometry/cluster.cpp
+  src/geometry/grading.cpp
   src/crack/crack.cpp
   src/bonds/bond_network.cpp
   src/bonds/bond_loads.cpp
   src/fracture/split.cpp
   src/fracture/particle.cpp
+  src/fracture/breakage.cpp
   src/world/world.cpp
   src/contact/min_energy.cpp
   src/contact/world_contacts.cpp

@@ -1,8 +1,8 @@
 #include "scenarios/crush.h"
 
 #include "bonds/bond_loads.h"
+#include "fracture/breakage.h"
 #include "fracture/particle.h"
-#include "fracture/split.h"
 #include "record/vtk.h"
 #include "units/random.h"
 
@@ -17,13 +17,9 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// A crack's response at unit platen load.
+// A crack at unit platen load and the load that makes it fail.
 struct CrackAtUnitLoad {
-  int fragment = 0;
-  int bond = 0;
-  StressIntensity k;
-  MtsResult mts;
-  bool closed = false;
+  CrackEvaluation crack;
   double critical_load_N_per_m = kInfinity; ///< K_c / K_e(P = 1)
 };
 
@@ -55,8 +51,6 @@ private:
   double gap_m() const;
   UnitLoadState settleAndEvaluate();
   void failCracks(const std::vector<CrackAtUnitLoad> &cracks, double load_N_per_m);
-  int largestFragmentCells() const;
-  int fragmentOfBond(int bond) const;
 
   const CrushTestDef &def_;
   Rng rng_;
@@ -165,80 +159,43 @@ UnitLoadState CrushTest::settleAndEvaluate() {
   const std::vector<FragmentBondForces> bond_forces =
       bond_loads_.solve(world_, contacts, unit, 0.0);
   result_.factorizations = bond_loads_.factorizationCount();
-  for (const FragmentBondForces &fragment : bond_forces) {
-    energy_J += fragment.energy_J;
-    const Particle &particle = world_.particle(world_.fragments()[fragment.fragment].particle);
-    const double width_m = 2.0 * particle.geometry.cell_radius_m; // Eq. 6: sigma = F / 2r
-    for (std::size_t i = 0; i < fragment.bonds.size(); ++i) {
-      const int bond = fragment.bonds[i];
-      const double half_length = particle.crack_half_length_m[bond];
-      if (half_length <= 0.0) continue;
-      CrackAtUnitLoad crack;
-      crack.fragment = fragment.fragment;
-      crack.bond = bond;
-      const double sigma = fragment.forces[i].normal_N / width_m;
-      crack.closed = sigma <= 0.0;
-      crack.k =
-          stressIntensity(def_.crack, sigma, fragment.forces[i].shear_N / width_m, half_length);
-      crack.mts = maximumTangentialStress(crack.k);
-      if (crack.mts.equivalent_Pa_sqrt_m <= 0.0) continue;
-      crack.critical_load_N_per_m = def_.crack.toughness_Pa_sqrt_m / crack.mts.equivalent_Pa_sqrt_m;
-      state.cracks.push_back(crack);
-    }
+  for (const FragmentBondForces &fragment : bond_forces) energy_J += fragment.energy_J;
+  for (const CrackEvaluation &crack : evaluateCracks(world_, bond_forces, def_.crack)) {
+    if (crack.mts.equivalent_Pa_sqrt_m <= 0.0) continue;
+    state.cracks.push_back(
+        {crack, def_.crack.toughness_Pa_sqrt_m / crack.mts.equivalent_Pa_sqrt_m});
   }
   // Most critical first; ties by bond id so the order never depends on containers.
   std::sort(state.cracks.begin(), state.cracks.end(), [](const auto &x, const auto &y) {
     return x.critical_load_N_per_m != y.critical_load_N_per_m
                ? x.critical_load_N_per_m < y.critical_load_N_per_m
-               : x.bond < y.bond;
+               : x.crack.bond < y.crack.bond;
   });
   state.compliance_m_per_N = 2.0 * energy_J;
   return state;
 }
 
-int CrushTest::fragmentOfBond(int bond) const {
-  for (int id : world_.aliveFragments()) {
-    const auto &bonds = world_.fragments()[id].bonds;
-    if (std::find(bonds.begin(), bonds.end(), bond) != bonds.end()) return id;
-  }
-  return -1;
-}
-
 void CrushTest::failCracks(const std::vector<CrackAtUnitLoad> &cracks, double load_N_per_m) {
   // Every crack critical at this load fails; a later one cuts whichever piece
   // holds its bond by then, so several failures in one fragment compose.
-  for (const CrackAtUnitLoad &crack : cracks) {
-    if (crack.critical_load_N_per_m > load_N_per_m * (1.0 + 1e-9)) break;
-    const int fragment_id = fragmentOfBond(crack.bond);
-    if (fragment_id < 0) continue; // already cut by an earlier failure of this event
-    Particle &particle = world_.particle(world_.fragments()[fragment_id].particle);
-    const Fragment fragment = world_.fragments()[fragment_id];
-    const SplitResult split =
-        splitAlongLine(particle.geometry, fragment.cells, fragment.bonds,
-                       crackLine(particle.geometry.bonds[crack.bond], crack.mts.kink_angle_rad));
-    for (int bond : split.removed_bonds) particle.bond_intact[bond] = 0;
-    world_.splitFragment(fragment_id, split.pieces);
-
+  for (const CrackAtUnitLoad &candidate : cracks) {
+    if (candidate.critical_load_N_per_m > load_N_per_m * (1.0 + 1e-9)) break;
+    const CrackEvaluation &crack = candidate.crack;
+    const CrackCut cut = cutAlongCrack(world_, crack.particle, crack.bond, crack.mts.kink_angle_rad,
+                                       def_.local_breakage_max_fraction);
+    if (!cut.done) continue; // already cut by an earlier failure of this event
     CrackFailure failure;
-    failure.fragment = fragment_id;
+    failure.fragment = cut.parent_fragment;
     failure.bond = crack.bond;
     failure.load_N_per_m = load_N_per_m;
     failure.k = {crack.k.mode_I * load_N_per_m, crack.k.mode_II * load_N_per_m};
     failure.mts = {crack.mts.kink_angle_rad, crack.mts.equivalent_Pa_sqrt_m * load_N_per_m};
-    failure.half_length_m = particle.crack_half_length_m[crack.bond];
+    failure.half_length_m = crack.half_length_m;
     failure.closed = crack.closed;
-    failure.pattern =
-        classifyBreakage(split, int(fragment.cells.size()), def_.local_breakage_max_fraction);
-    failure.pieces = int(split.pieces.size());
+    failure.pattern = cut.pattern;
+    failure.pieces = int(cut.split.pieces.size());
     result_.failures.push_back(failure);
   }
-}
-
-int CrushTest::largestFragmentCells() const {
-  int largest = 0;
-  for (int id : world_.aliveFragments())
-    largest = std::max(largest, int(world_.fragments()[id].cells.size()));
-  return largest;
 }
 
 CrushResult CrushTest::run(const std::string &vtk_prefix) {
@@ -315,7 +272,7 @@ CrushResult CrushTest::run(const std::string &vtk_prefix) {
       result_.first_failure_pattern = toString(failure.pattern);
       result_.first_failure_mode = failure.closed ? "closed" : "tension";
     }
-    if (largestFragmentCells() < min_largest) {
+    if (largestFragmentCells(world_, 0) < min_largest) {
       result_.stop_reason = "largest fragment below cap";
       break;
     }
@@ -328,7 +285,7 @@ CrushResult CrushTest::run(const std::string &vtk_prefix) {
   if (result_.peak_gap_m > 0.0)
     result_.peak_strength_Pa = result_.peak_force_N_per_m / result_.peak_gap_m;
   result_.fragments = int(world_.aliveFragments().size());
-  result_.largest_fragment_cells = largestFragmentCells();
+  result_.largest_fragment_cells = largestFragmentCells(world_, 0);
   if (!vtk_prefix.empty()) writeFragmentsVtp(world_, vtk_prefix + "_final.vtp");
   return result_;
 }

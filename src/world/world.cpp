@@ -207,6 +207,17 @@ std::vector<int> World::splitFragment(int fragment_id, const std::vector<Fragmen
   return ids;
 }
 
+void World::setFragmentFriction(double friction) {
+  def_.friction = friction;
+  for (const Fragment &fragment : fragments_) {
+    if (!fragment.alive) continue;
+    for (b2Fixture *f = fragment.body->GetFixtureList(); f; f = f->GetNext())
+      f->SetFriction(float(friction));
+  }
+  for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext())
+    contact->ResetFriction();
+}
+
 void World::step() {
   const Scale &s = def_.scale;
   for (std::size_t i = 0; i < boundaries_.size(); ++i)

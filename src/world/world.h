@@ -88,6 +88,9 @@ public:
   /// body with the parent's pose and velocity field. Returns the new ids.
   std::vector<int> splitFragment(int fragment, const std::vector<FragmentPiece> &pieces);
 
+  /// Changes the fragment-fragment friction of every fragment, present and future.
+  void setFragmentFriction(double friction);
+
   void step();
   /// Contact points of the last step (only points Box2D solved).
   const std::vector<ContactPoint> &contacts() const { return contacts_; }
