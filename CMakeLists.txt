@@ -36,8 +36,10 @@ add_library(rockcreep_engine STATIC
   src/contact/world_contacts.cpp
   src/creep/creep_clock.cpp
   src/scenarios/params.cpp
+  src/scenarios/common_params.cpp
   src/scenarios/crush.cpp
   src/scenarios/crush_scenario.cpp
+  src/scenarios/oedometer.cpp
   src/scenarios/registry.cpp
   src/record/files.cpp
   src/record/vtk.cpp

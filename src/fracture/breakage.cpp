@@ -48,6 +48,7 @@ CrackCut cutAlongCrack(World &world, int particle_id, int bond, double kink_angl
   Particle &particle = world.particle(particle_id);
   const Fragment fragment = world.fragments()[cut.parent_fragment];
   cut.parent_cells = int(fragment.cells.size());
+  cut.parent_pose = world.fragmentPose(cut.parent_fragment);
   cut.split = splitAlongLine(particle.geometry, fragment.cells, fragment.bonds,
                              crackLine(particle.geometry.bonds[bond], kink_angle_rad));
   for (int b : cut.split.removed_bonds) particle.bond_intact[b] = 0;

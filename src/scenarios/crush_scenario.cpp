@@ -2,6 +2,7 @@
 
 #include "analysis/weibull.h"
 #include "record/files.h"
+#include "scenarios/common_params.h"
 
 #include <fmt/format.h>
 
@@ -17,10 +18,9 @@ namespace {
 
 std::vector<ParamSpec> crushParams() {
   const CrushTestDef d;
-  const CrackParams &c = d.crack;
   std::vector<std::string> shapes = clusterShapeNames();
   shapes.push_back("mixed");
-  return {
+  std::vector<ParamSpec> specs = {
       choiceParam("particle.shape", "cluster shape, or mixed (a-d uniformly)", d.shape, shapes),
       choiceParam("particle.cell_shape", "cell shape", toString(d.cell_shape), {"hexagon", "disk"}),
       numberParam("particle.diameter_m", "m", "particle diameter D (61-cell patch: 9 cells across)",
@@ -30,41 +30,10 @@ std::vector<ParamSpec> crushParams() {
                   d.orientation_deg, -360.0, 360.0),
       numberParam("particle.density_kg_per_m3", "kg/m^3", "solid density",
                   d.world.density_kg_per_m3, 1.0, 1e5),
-      numberParam("bond.kn_N_per_m", "N/m", "bond normal stiffness", d.bond.normal_N_per_m, 1.0,
-                  1e15),
-      numberParam("bond.ks_N_per_m", "N/m", "bond shear stiffness", d.bond.shear_N_per_m, 1.0,
-                  1e15),
-      numberParam("contact.kn_N_per_m", "N/m", "contact normal stiffness", d.contact_normal_N_per_m,
-                  1.0, 1e15),
-      numberParam("contact.ks_N_per_m", "N/m", "contact shear stiffness", d.contact_shear_N_per_m,
-                  1.0, 1e15),
       numberParam("contact.friction", "", "fragment-fragment friction coefficient", d.friction, 0.0,
                   10.0),
       numberParam("contact.platen_friction", "", "platen friction coefficient (0: smooth)",
                   d.platen_friction, 0.0, 10.0),
-      choiceParam("contact.bond_load", "contact forces that load the bonds", toString(d.bond_load),
-                  {"box2d", "min_energy"}),
-      flagParam("contact.fragment_compliance",
-                "min_energy: add each fragment's bond-network compliance", d.fragment_compliance),
-      numberParam("crack.A", "", "maximum crack length ratio l_max/d", c.max_length_ratio_A, 0.0,
-                  1.0),
-      numberParam("crack.s", "", "standard deviation of l/d", c.length_ratio_sd_s, 0.0, 1.0),
-      numberParam("crack.probability", "", "probability that a bond holds a crack",
-                  c.crack_probability, 0.0, 1.0),
-      numberParam("crack.beta", "", "geometry factor beta of Eq. 7", c.geometry_factor_beta, 1e-6,
-                  100.0),
-      numberParam("crack.toughness_Pa_sqrt_m", "Pa m^0.5", "fracture toughness K_c",
-                  c.toughness_Pa_sqrt_m, 1.0, 1e9),
-      numberParam("crack.threshold_Pa_sqrt_m", "Pa m^0.5", "stress-corrosion limit K_0",
-                  c.threshold_Pa_sqrt_m, 0.0, 1e9),
-      numberParam("crack.V0_m_per_s", "m/s", "Charles' law velocity V0", c.charles_velocity_m_per_s,
-                  0.0, 1e6),
-      numberParam("crack.n", "", "Charles' law exponent n (> 2)", c.charles_exponent_n, 2.001,
-                  200.0),
-      choiceParam("crack.closed", "closed cracks (bond in compression)", toString(c.closed_crack),
-                  {"dormant", "shear", "shear_friction"}),
-      numberParam("crack.face_friction", "", "crack-face friction (shear_friction)",
-                  c.face_friction, 0.0, 10.0),
       integerParam("test.particles", "particles per diameter", 30, 1, 100000),
       listParam("test.size_series_m", "m",
                 "diameters of a size series (empty: particle.diameter_m)", {}, 1e-4, 10.0),
@@ -99,6 +68,12 @@ std::vector<ParamSpec> crushParams() {
                   1.0),
       integerParam("numerics.settle_max_steps", "step cap per settle", d.settle.max_steps, 10, 1e8),
   };
+  for (const auto &block :
+       {crackParamSpecs(d.crack),
+        stiffnessParamSpecs(d.bond, {d.contact_normal_N_per_m, d.contact_shear_N_per_m},
+                            d.bond_load, d.fragment_compliance)})
+    specs.insert(specs.end(), block.begin(), block.end());
+  return specs;
 }
 
 nlohmann::json weibullJson(const std::vector<double> &strengths_Pa) {
@@ -284,29 +259,14 @@ CrushTestDef crushTestDef(const ParamSet &p) {
   d.random_orientation = p.flag("particle.random_orientation");
   d.orientation_deg = p.number("particle.orientation_deg");
   d.world.density_kg_per_m3 = p.number("particle.density_kg_per_m3");
-  d.bond = {p.number("bond.kn_N_per_m"), p.number("bond.ks_N_per_m")};
-  d.contact_normal_N_per_m = p.number("contact.kn_N_per_m");
-  d.contact_shear_N_per_m = p.number("contact.ks_N_per_m");
+  d.bond = bondStiffnessFrom(p);
+  const ContactStiffness contact = contactStiffnessFrom(p);
+  d.contact_normal_N_per_m = contact.normal_N_per_m;
+  d.contact_shear_N_per_m = contact.shear_N_per_m;
   d.friction = p.number("contact.friction");
-  parseBondLoadModel(p.text("contact.bond_load"), d.bond_load);
+  d.bond_load = bondLoadFrom(p);
   d.fragment_compliance = p.flag("contact.fragment_compliance");
-  d.platen_friction = p.number("contact.platen_friction");
-  CrackParams &c = d.crack;
-  c.max_length_ratio_A = p.number("crack.A");
-  c.length_ratio_sd_s = p.number("crack.s");
-  c.crack_probability = p.number("crack.probability");
-  c.geometry_factor_beta = p.number("crack.beta");
-  c.toughness_Pa_sqrt_m = p.number("crack.toughness_Pa_sqrt_m");
-  c.threshold_Pa_sqrt_m = p.number("crack.threshold_Pa_sqrt_m");
-  c.charles_velocity_m_per_s = p.number("crack.V0_m_per_s");
-  c.charles_exponent_n = p.number("crack.n");
-  parseClosedCrackModel(p.text("crack.closed"), c.closed_crack);
-  c.face_friction = p.number("crack.face_friction");
-  if (c.threshold_Pa_sqrt_m > c.toughness_Pa_sqrt_m)
-    throw ScenarioError(
-        fmt::format("key 'crack.threshold_Pa_sqrt_m' ({:g} Pa m^0.5) must not exceed "
-                    "'crack.toughness_Pa_sqrt_m' ({:g} Pa m^0.5)",
-                    c.threshold_Pa_sqrt_m, c.toughness_Pa_sqrt_m));
+  d.crack = crackParamsFrom(p);
   d.max_travel_ratio = p.number("test.max_travel_ratio");
   d.min_largest_fragment_ratio = p.number("test.min_largest_fragment_ratio");
   d.jam_load_ratio = p.number("test.jam_load_ratio");

@@ -45,6 +45,7 @@ class World::ContactRecorder : public b2ContactListener {
 public:
   ContactRecorder(const Scale &scale, double time_step_s, std::vector<ContactPoint> &out)
       : scale_(scale), time_step_box2d_(time_step_s * scale.box2d_time_per_second), out_(out) {}
+  void setTimeStep(double time_step_s) { time_step_box2d_ = time_step_s * scale_.box2d_time_per_second; }
 
   void PostSolve(b2Contact *contact, const b2ContactImpulse *impulse) override {
     b2WorldManifold manifold;
@@ -70,15 +71,12 @@ private:
 };
 
 World::World(const WorldDef &def) : def_(def) {
-  const Scale &s = def_.scale;
-  const double accel_scale =
-      s.box2d_units_per_metre / (s.box2d_time_per_second * s.box2d_time_per_second);
-  world_ = std::make_unique<b2World>(b2Vec2(float(def_.gravity_m_per_s2.x() * accel_scale),
-                                            float(def_.gravity_m_per_s2.y() * accel_scale)));
+  world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
+  setGravity(def_.gravity_m_per_s2);
   world_->SetAllowSleeping(false);     // sleeping thresholds are tuned for metres
   world_->SetContinuousPhysics(false); // TOI sub-steps would report extra impulses
   world_->SetWarmStarting(true);       // mandatory for converged stacks
-  recorder_ = std::make_unique<ContactRecorder>(s, def_.time_step_s, contacts_);
+  recorder_ = std::make_unique<ContactRecorder>(def_.scale, def_.time_step_s, contacts_);
   world_->SetContactListener(recorder_.get());
   b2BodyDef anchor_def;
   anchor_ = world_->CreateBody(&anchor_def);
@@ -205,6 +203,19 @@ std::vector<int> World::splitFragment(int fragment_id, const std::vector<Fragmen
     ids.push_back(id);
   }
   return ids;
+}
+
+void World::setTimeStep(double time_step_s, double damping_per_s) {
+  def_.time_step_s = time_step_s;
+  def_.linear_damping_per_s = def_.angular_damping_per_s = damping_per_s;
+  recorder_->setTimeStep(time_step_s);
+}
+
+void World::setGravity(const Vec2 &gravity_m_per_s2) {
+  def_.gravity_m_per_s2 = gravity_m_per_s2;
+  const Scale &s = def_.scale;
+  const double accel_scale = s.box2d_units_per_metre / (s.box2d_time_per_second * s.box2d_time_per_second);
+  world_->SetGravity(b2Vec2(float(gravity_m_per_s2.x() * accel_scale), float(gravity_m_per_s2.y() * accel_scale)));
 }
 
 void World::setFragmentFriction(double friction) {

@@ -88,6 +88,10 @@ public:
   /// body with the parent's pose and velocity field. Returns the new ids.
   std::vector<int> splitFragment(int fragment, const std::vector<FragmentPiece> &pieces);
 
+  /// Changes the numerical step and damping (e.g. after preparation).
+  void setTimeStep(double time_step_s, double damping_per_s);
+  /// Changes the gravity (preparation may deposit under boosted gravity).
+  void setGravity(const Vec2 &gravity_m_per_s2);
   /// Changes the fragment-fragment friction of every fragment, present and future.
   void setFragmentFriction(double friction);
 

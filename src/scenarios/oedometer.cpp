@@ -1,0 +1,366 @@
+#include "scenarios/oedometer.h"
+
+#include "bonds/bond_loads.h"
+#include "creep/creep_clock.h"
+#include "fracture/breakage.h"
+#include "fracture/particle.h"
+#include "record/vtk.h"
+#include "units/random.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+
+namespace rc {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Largest distance of the particle's outline from its cell centroid.
+double boundingRadius_m(const ClusterGeometry &g, Vec2 &centroid) {
+  centroid = Vec2::Zero();
+  for (const Vec2 &c : g.cell_centres_m) centroid += c;
+  centroid /= g.cellCount();
+  const double cell_extent =
+      g.cell_shape == CellShape::disk ? g.cell_radius_m : 2.0 * g.cell_radius_m / std::sqrt(3.0);
+  double radius = 0.0;
+  for (const Vec2 &c : g.cell_centres_m)
+    radius = std::max(radius, (c - centroid).norm() + cell_extent);
+  return radius;
+}
+
+class OedometerTest {
+public:
+  OedometerTest(const OedometerDef &def, std::uint64_t seed)
+      : def_(def), rng_(seed, 0), bond_loads_(def.bond) {}
+  OedometerResult run(const std::string &vtk_dir, const ProgressFn &progress);
+
+private:
+  void build();
+  long settleEquilibrium();
+  std::vector<CrackEvaluation> evaluate();
+  void fail(const CrackEvaluation &crack, double time_s, const char *kind);
+  void record(const char *kind, long steps, const std::vector<CrackEvaluation> &cracks,
+              double time_s);
+  double gap_m() const {
+    return world_->boundaryPosition_m(top_).y() - top_half_thickness_m_ - bottom_surface_y_m_;
+  }
+  void snapshot(const std::string &vtk_dir, const std::string &name) const {
+    if (!vtk_dir.empty())
+      writeFragmentsVtp(*world_, (std::filesystem::path(vtk_dir) / (name + ".vtp")).string());
+  }
+
+  const OedometerDef &def_;
+  Rng rng_;
+  std::unique_ptr<World> world_;
+  BondLoadSolver bond_loads_;
+  OedometerResult result_;
+  int top_ = -1;
+  double top_half_thickness_m_ = 0.0;
+  double bottom_surface_y_m_ = 0.0;
+  double applied_force_N_ = 0.0; ///< total downward platen load, N per m
+  double min_cell_radius_m_ = 0.0;
+  double creep_time_step_s_ = 0.0;
+  std::vector<double>
+      drawn_half_length_m_; ///< per particle, per bond, as drawn (flattened offsets)
+  std::vector<int> bond_offset_;
+  int bonds_broken_ = 0;
+};
+
+void OedometerTest::build() {
+  // Particles that fill (1 - n) W H by the grading, largest placed first.
+  std::map<std::string, int> cells_of;
+  for (const std::string &shape : def_.shapes)
+    cells_of[shape] = makeCluster(shape, 1.0, def_.cell_shape).cellCount();
+  const double unit_cell_area =
+      makeCluster("hex61", 1.0, def_.cell_shape).cellArea_m2(); // for D = 1 m
+  result_.solid_area_m2 = (1.0 - def_.target_porosity) * def_.width_m * def_.height_m;
+  std::vector<GradedParticle> drawn = drawGradedParticles(
+      def_.grading, result_.solid_area_m2, def_.shapes,
+      [&](const std::string &shape, double d) { return cells_of[shape] * unit_cell_area * d * d; },
+      rng_.get());
+  std::stable_sort(drawn.begin(), drawn.end(),
+                   [](const auto &a, const auto &b) { return a.diameter_m > b.diameter_m; });
+
+  double solid = 0.0, d_min = 1e300;
+  for (const GradedParticle &p : drawn) {
+    solid += cells_of[p.shape] * unit_cell_area * p.diameter_m * p.diameter_m;
+    d_min = std::min(d_min, p.diameter_m);
+    result_.drawn_diameters_m.push_back(p.diameter_m);
+  }
+  result_.solid_area_m2 = solid;
+  min_cell_radius_m_ = cellRadiusForDiameter_m(d_min);
+
+  // Numerical step from the stiffest demand: the smallest particle under the
+  // creep stress (contact force ~ sigma d on a mass ~ rho 0.4 d^2), or gravity.
+  const double smallest_mass = def_.density_kg_per_m3 * 0.4 * d_min * d_min;
+  const double accel = std::max(def_.stress_Pa * d_min / smallest_mass, def_.gravity_m_per_s2);
+  creep_time_step_s_ = std::sqrt(def_.step_ratio * min_cell_radius_m_ / accel);
+  // Preparation: gravity boosted 100x so that deposition takes hundreds of steps.
+  constexpr double kPreparationGravity = 100.0;
+  const double prep_accel = std::max(def_.preparation_stress_Pa * d_min / smallest_mass,
+                                     kPreparationGravity * def_.gravity_m_per_s2);
+  const double prep_step_s = std::sqrt(def_.step_ratio * min_cell_radius_m_ / prep_accel);
+
+  WorldDef world_def;
+  world_def.scale.box2d_time_per_second = (1.0 / 60.0) / prep_step_s; // Box2D sees dt = 1/60
+  world_def.gravity_m_per_s2 = Vec2(0.0, -kPreparationGravity * def_.gravity_m_per_s2);
+  world_def.density_kg_per_m3 = def_.density_kg_per_m3;
+  world_def.friction = def_.preparation_friction;
+  world_def.time_step_s = prep_step_s;
+  world_def.linear_damping_per_s = world_def.angular_damping_per_s =
+      def_.damping_per_step / prep_step_s;
+  world_def.velocity_iterations = def_.velocity_iterations;
+  world_def.position_iterations = def_.position_iterations;
+  world_ = std::make_unique<World>(world_def);
+
+  // Random sequential placement of bounding circles in a tall, loose region.
+  const double W = def_.width_m;
+  double region_height = solid / (W * 0.25);
+  struct Placed {
+    Vec2 centre;
+    double radius;
+  };
+  std::vector<Placed> placed;
+  for (std::size_t i = 0; i < drawn.size(); ++i) {
+    Particle particle = makeParticle(
+        makeCluster(drawn[i].shape, drawn[i].diameter_m, def_.cell_shape), def_.crack, rng_.get());
+    Vec2 centroid;
+    const double radius = boundingRadius_m(particle.geometry, centroid);
+    const double angle = 2.0 * std::numbers::pi * rng_.uniform();
+    Vec2 centre;
+    for (int attempt = 0;; ++attempt) {
+      if (attempt > 0 && attempt % 400 == 0) region_height *= 1.1;
+      centre = Vec2(radius + (W - 2 * radius) * rng_.uniform(),
+                    radius + (region_height - 2 * radius) * rng_.uniform());
+      bool free = true;
+      for (const Placed &q : placed)
+        if ((q.centre - centre).squaredNorm() < (q.radius + radius) * (q.radius + radius)) {
+          free = false;
+          break;
+        }
+      if (free) break;
+    }
+    placed.push_back({centre, radius});
+    // Pose: the cell centroid goes to the chosen centre.
+    Pose pose{Vec2::Zero(), angle};
+    pose.position_m = centre - pose.rotateToWorld(centroid);
+    bond_offset_.push_back(int(drawn_half_length_m_.size()));
+    drawn_half_length_m_.insert(drawn_half_length_m_.end(), particle.crack_half_length_m.begin(),
+                                particle.crack_half_length_m.end());
+    result_.cells += particle.geometry.cellCount();
+    world_->addParticle(std::move(particle), pose);
+  }
+  result_.particles = int(drawn.size());
+
+  // Box: fixed smooth walls and bottom platen, servo-controlled top platen.
+  const double wall = 0.05, height = region_height * 1.5 + 0.1;
+  world_->addBoundary({-wall / 2, height / 2 - 0.05}, {wall / 2, height / 2}, BoundaryMotion::fixed,
+                      def_.wall_friction);
+  world_->addBoundary({W + wall / 2, height / 2 - 0.05}, {wall / 2, height / 2},
+                      BoundaryMotion::fixed, def_.wall_friction);
+  world_->addBoundary({W / 2, -wall / 2}, {W / 2 + wall, wall / 2}, BoundaryMotion::fixed,
+                      def_.wall_friction);
+  bottom_surface_y_m_ = 0.0;
+  top_half_thickness_m_ = 0.01;
+  // Slightly narrower than the box, so the platen never rubs the walls.
+  const double specimen_mass = def_.density_kg_per_m3 * solid;
+  top_ = world_->addBoundary({W / 2, region_height + top_half_thickness_m_ + 1e-3},
+                             {W / 2 - 2.5e-4, top_half_thickness_m_},
+                             BoundaryMotion::force_controlled, def_.wall_friction, specimen_mass);
+}
+
+long OedometerTest::settleEquilibrium() {
+  const auto start = Clock::now();
+  SettleCriteria criteria;
+  criteria.reference_length_m = min_cell_radius_m_;
+  criteria.motion_tolerance = 1e300; // rattlers must not stall it: the criteria below decide
+  criteria.min_steps = 2 * def_.check_every;
+  criteria.max_steps = def_.max_settle_steps;
+  criteria.check_every = def_.check_every;
+  double last_gap = gap_m();
+  const double reference = result_.initial_height_m > 0.0 ? result_.initial_height_m : last_gap;
+  const SettleReport report = settle(*world_, criteria, [&] {
+    const double gap = gap_m();
+    // Paper: strain increment over the accumulated strain below 1e-3 (the
+    // accumulated strain floored at 1e-4 so a fresh specimen can settle).
+    const double increment = std::abs(gap - last_gap) / reference;
+    const double accumulated = std::max(std::abs(reference - gap) / reference, 1e-4);
+    last_gap = gap;
+    const double carried = boundaryContactForce_N(world_->contacts(), top_).y();
+    return increment < def_.strain_tolerance * accumulated &&
+           std::abs(carried - applied_force_N_) < def_.force_tolerance * applied_force_N_;
+  });
+  if (!report.converged) ++result_.warnings_step_cap;
+  result_.time_settling_s += secondsSince(start);
+  return report.steps;
+}
+
+std::vector<CrackEvaluation> OedometerTest::evaluate() {
+  auto start = Clock::now();
+  std::vector<ContactPoint> contacts = world_->contacts();
+  if (def_.bond_load == BondLoadModel::min_energy)
+    contacts = minEnergyContactForces(*world_, contacts, def_.contact,
+                                      def_.fragment_compliance ? &bond_loads_ : nullptr);
+  result_.time_contacts_s += secondsSince(start);
+  start = Clock::now();
+  const std::vector<FragmentBondForces> forces = bond_loads_.solve(*world_, contacts, 1.0, 1.0);
+  result_.time_bonds_s += secondsSince(start);
+  start = Clock::now();
+  std::vector<CrackEvaluation> cracks = evaluateCracks(*world_, forces, def_.crack);
+  result_.time_cracks_s += secondsSince(start);
+  return cracks;
+}
+
+void OedometerTest::fail(const CrackEvaluation &crack, double time_s, const char *kind) {
+  FailureRow row;
+  row.time_s = time_s;
+  row.particle = crack.particle;
+  row.bond = crack.bond;
+  row.k = crack.k;
+  row.kink_angle_rad = crack.mts.kink_angle_rad;
+  row.ke_over_kc = crack.mts.equivalent_Pa_sqrt_m / def_.crack.toughness_Pa_sqrt_m;
+  row.drawn_half_length_m = drawn_half_length_m_[bond_offset_[crack.particle] + crack.bond];
+  row.half_length_m = crack.half_length_m;
+  row.kind = kind;
+  const CrackCut cut = cutAlongCrack(*world_, crack.particle, crack.bond, crack.mts.kink_angle_rad,
+                                     def_.local_breakage_max_fraction);
+  if (!cut.done) return; // an earlier failure of this cascade already cut the bond
+  row.bond_point_m =
+      cut.parent_pose.toWorld(world_->particle(crack.particle).geometry.bonds[crack.bond].point_m);
+  bonds_broken_ += int(cut.split.removed_bonds.size());
+  row.pattern = toString(cut.pattern);
+  row.pieces = int(cut.split.pieces.size());
+  result_.failures.push_back(row);
+}
+
+void OedometerTest::record(const char *kind, long steps, const std::vector<CrackEvaluation> &cracks,
+                           double time_s) {
+  CreepRow row;
+  row.time_s = time_s;
+  row.steps = steps;
+  const double gap = gap_m();
+  row.axial_strain = (result_.initial_height_m - gap) / result_.initial_height_m;
+  row.porosity = 1.0 - result_.solid_area_m2 / (def_.width_m * gap);
+  row.kind = kind;
+  row.bonds_broken = bonds_broken_;
+  row.fragments = int(world_->aliveFragments().size());
+  std::vector<int> fragments_of(world_->particleCount(), 0);
+  for (int id : world_->aliveFragments()) ++fragments_of[world_->fragments()[id].particle];
+  for (int n : fragments_of) row.clusters_broken += n > 1 ? 1 : 0;
+  for (const CrackEvaluation &c : cracks) {
+    row.subcritical_cracks += c.state == CrackState::subcritical;
+    row.critical_cracks += c.state == CrackState::critical;
+  }
+  result_.creep.push_back(row);
+}
+
+OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn &progress) {
+  build();
+  snapshot(vtk_dir, "initial");
+
+  // Preparation: deposit under boosted gravity at the preparation stress, no breakage.
+  const double platen_weight_N = world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2;
+  applied_force_N_ = def_.preparation_stress_Pa * def_.width_m;
+  world_->setBoundaryForce(top_, -(applied_force_N_ - 100.0 * platen_weight_N));
+  long steps = settleEquilibrium();
+  world_->setGravity(Vec2(0.0, -def_.gravity_m_per_s2));
+  world_->setBoundaryForce(top_, -(applied_force_N_ - platen_weight_N));
+  world_->setFragmentFriction(def_.friction);
+  steps += settleEquilibrium();
+  result_.initial_height_m = gap_m();
+  result_.preparation_porosity =
+      1.0 - result_.solid_area_m2 / (def_.width_m * result_.initial_height_m);
+  snapshot(vtk_dir, "prepared");
+
+  // Loading to the creep stress: the platen carries sigma W with its own weight.
+  world_->setTimeStep(creep_time_step_s_, def_.damping_per_step / creep_time_step_s_);
+  applied_force_N_ = def_.stress_Pa * def_.width_m;
+  world_->setBoundaryForce(top_, -(applied_force_N_ - platen_weight_N));
+  steps += settleEquilibrium();
+
+  // Instantaneous phase: every crack at K_c fails, cascade until none.
+  double time_s = 0.0;
+  std::vector<CrackEvaluation> cracks = evaluate();
+  record("loading", steps, cracks, time_s);
+  auto failCritical = [&](std::vector<CrackEvaluation> &current) {
+    std::vector<const CrackEvaluation *> critical;
+    for (const CrackEvaluation &c : current)
+      if (c.state == CrackState::critical) critical.push_back(&c);
+    if (critical.empty()) return false;
+    std::stable_sort(critical.begin(), critical.end(), [](const auto *a, const auto *b) {
+      return a->mts.equivalent_Pa_sqrt_m > b->mts.equivalent_Pa_sqrt_m;
+    });
+    for (const CrackEvaluation *c : critical) fail(*c, time_s, "critical");
+    const long event_steps = settleEquilibrium();
+    current = evaluate();
+    record("critical", event_steps, current, time_s);
+    return true;
+  };
+  while (int(result_.failures.size()) < def_.max_events && failCritical(cracks)) {
+    if (progress) progress(result_);
+  }
+  result_.instantaneous_strain = result_.creep.back().axial_strain;
+  snapshot(vtk_dir, "loaded");
+
+  // Creep: jump to the next subcritical failure, growing every crack exactly.
+  result_.stop_reason = "event cap";
+  while (int(result_.failures.size()) < def_.max_events) {
+    if (failCritical(cracks)) {
+      if (progress) progress(result_);
+      continue;
+    }
+    std::vector<LoadedCrack> loaded;
+    for (const CrackEvaluation &c : cracks)
+      loaded.push_back({c.half_length_m, c.mts.equivalent_Pa_sqrt_m});
+    const CreepJump jump = nextCreepJump(def_.crack, loaded);
+    const double remaining_s = def_.end_time_s - time_s;
+    const bool last = jump.crack < 0 || jump.jump_s >= remaining_s;
+    // With no subcritical crack left nothing changes any more: the run ends now.
+    const double jump_s = jump.crack < 0 ? 0.0 : std::min(jump.jump_s, remaining_s);
+    growCracks(def_.crack, loaded, jump_s);
+    for (std::size_t i = 0; i < cracks.size(); ++i) {
+      world_->particle(cracks[i].particle).crack_half_length_m[cracks[i].bond] =
+          loaded[i].half_length_m;
+      const double growth =
+          std::sqrt(loaded[i].half_length_m / cracks[i].half_length_m); // K ~ sqrt(a)
+      cracks[i].k = {cracks[i].k.mode_I * growth, cracks[i].k.mode_II * growth};
+      cracks[i].half_length_m = loaded[i].half_length_m;
+      cracks[i].mts.equivalent_Pa_sqrt_m = loaded[i].equivalent_Pa_sqrt_m;
+    }
+    time_s += jump_s;
+    if (last) {
+      result_.stop_reason = jump.crack < 0 ? "no subcritical crack" : "end time";
+      record("end", 0, cracks, time_s);
+      break;
+    }
+    fail(cracks[jump.crack], time_s, "subcritical");
+    const long event_steps = settleEquilibrium();
+    cracks = evaluate();
+    record("subcritical", event_steps, cracks, time_s);
+    if (progress) progress(result_);
+  }
+  result_.end_time_s = time_s;
+  result_.final_strain = result_.creep.back().axial_strain;
+  snapshot(vtk_dir, "final");
+  return result_;
+}
+
+} // namespace
+
+OedometerResult runOedometer(const OedometerDef &def, std::uint64_t seed,
+                             const std::string &vtk_dir, const ProgressFn &progress) {
+  OedometerTest test(def, seed);
+  return test.run(vtk_dir, progress);
+}
+
+} // namespace rc

@@ -1,0 +1,114 @@
+// Oedometric creep test (paper Sect. 5): a confined specimen of clusters
+// under constant vertical stress while virtual cracks grow, fail and split
+// particles; creep time advances by event-driven jumps (paper Fig. 13).
+//
+// Fixed smooth lateral walls and bottom platen, a force-controlled (servo)
+// top platen holding the stress. Every equilibrium is settled by Box2D (rigid
+// fragments, rigid contacts); the contact forces that load the bonds come from
+// the bond-load model at that geometry (min_energy by default).
+#pragma once
+
+#include "bonds/bond_network.h"
+#include "contact/world_contacts.h"
+#include "crack/crack.h"
+#include "geometry/cluster.h"
+#include "geometry/grading.h"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace rc {
+
+/// Everything one oedometer run needs. Defaults: the paper's Table 1.
+struct OedometerDef {
+  double width_m = 0.2;  ///< specimen width (and wall spacing)
+  double height_m = 0.2; ///< target specimen height at the target porosity
+  Grading grading;       ///< by mass; default: data/grading_5_40mm.csv
+  std::vector<std::string> shapes = {"a", "b", "c", "d"}; ///< equal shares by number
+  CellShape cell_shape = CellShape::hexagon;
+  double target_porosity = 0.33; ///< sets the solid area: (1 - n) W H
+  double density_kg_per_m3 = 2640.0;
+  double gravity_m_per_s2 = 9.81;
+  BondStiffness bond{7e8, 7e8};
+  ContactStiffness contact{7e8, 7e8};
+  double friction = 0.7;             ///< fragment-fragment, during the test
+  double preparation_friction = 0.1; ///< during deposition, to pack densely
+  double wall_friction = 0.0;        ///< walls and platens
+  BondLoadModel bond_load = BondLoadModel::min_energy;
+  bool fragment_compliance = false;      ///< min_energy: elastic fragments (costlier)
+  CrackParams crack;                     ///< Table 1: K_c 0.5, K_0 0.15 MPa m^0.5, A 0.1, s 0.05
+  double preparation_stress_Pa = 0.02e6; ///< platen stress while the specimen is packed
+  double stress_Pa = 1.14e6;             ///< creep stress
+  double end_time_s = 1e10;              ///< creep time to stop at
+  double local_breakage_max_fraction = 0.2;
+  int max_events = 100000;
+  // Numerics.
+  double step_ratio = 0.002;      ///< a dt^2 / r_min at the creep stress
+  double damping_per_step = 0.05; ///< velocity lost per step
+  double strain_tolerance = 1e-3; ///< paper: strain increment / accumulated strain
+  double force_tolerance = 1e-3;  ///< platen: |contact force - applied| / applied
+  int check_every = 50;           ///< steps between equilibrium checks
+  int max_settle_steps = 20000;   ///< cap per equilibrium, with a warning
+  int velocity_iterations = 20;
+  int position_iterations = 8;
+};
+
+OedometerDef defaultOedometerDef(); ///< with the shipped grading loaded
+
+/// One row of creep.csv.
+struct CreepRow {
+  double time_s = 0.0;
+  long steps = 0; ///< numerical steps of the re-equilibration
+  double axial_strain = 0.0;
+  double porosity = 0.0;
+  std::string kind; ///< "loading", "critical", "subcritical", "end"
+  int bonds_broken = 0;
+  int fragments = 0;
+  int clusters_broken = 0;
+  int subcritical_cracks = 0;
+  int critical_cracks = 0;
+};
+
+/// One row of events.csv: one failed crack.
+struct FailureRow {
+  double time_s = 0.0;
+  int particle = 0;
+  int bond = 0;
+  Vec2 bond_point_m; ///< world frame, at failure
+  StressIntensity k;
+  double kink_angle_rad = 0.0;
+  double ke_over_kc = 0.0;
+  double drawn_half_length_m = 0.0;
+  double half_length_m = 0.0; ///< at failure
+  std::string kind;           ///< "critical" or "subcritical"
+  std::string pattern;        ///< "local" (vertex chip) or "global" (split)
+  int pieces = 0;
+};
+
+struct OedometerResult {
+  int particles = 0;
+  int cells = 0;
+  double solid_area_m2 = 0.0;
+  double preparation_porosity = 0.0;
+  double initial_height_m = 0.0; ///< gap after preparation: strain reference
+  double instantaneous_strain = 0.0;
+  double final_strain = 0.0;
+  double end_time_s = 0.0;
+  std::string stop_reason;
+  int warnings_step_cap = 0;
+  double time_settling_s = 0.0, time_contacts_s = 0.0, time_bonds_s = 0.0, time_cracks_s = 0.0;
+  std::vector<CreepRow> creep;
+  std::vector<FailureRow> failures;
+  std::vector<double> drawn_diameters_m;
+};
+
+/// Progress of a long run: creep time, events so far, and a line of text.
+using ProgressFn = std::function<void(const OedometerResult &)>;
+
+/// Runs one specimen. vtk_dir, if not empty, receives snapshots.
+OedometerResult runOedometer(const OedometerDef &def, std::uint64_t seed,
+                             const std::string &vtk_dir = "", const ProgressFn &progress = {});
+
+} // namespace rc
