@@ -40,10 +40,12 @@ add_library(rockcreep_engine STATIC
   src/scenarios/crush.cpp
   src/scenarios/crush_scenario.cpp
   src/scenarios/oedometer.cpp
+  src/scenarios/oedometer_scenario.cpp
   src/scenarios/registry.cpp
   src/record/files.cpp
   src/record/vtk.cpp
   src/analysis/weibull.cpp
+  src/analysis/psd.cpp
 )
 add_library(rockcreep::engine ALIAS rockcreep_engine)
 target_include_directories(rockcreep_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

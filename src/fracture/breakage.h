@@ -36,7 +36,7 @@ struct CrackCut {
   bool done = false; ///< false if the bond was already gone
   int parent_fragment = -1;
   int parent_cells = 0;
-  Pose parent_pose;             ///< of the parent, before the cut
+  Pose parent_pose; ///< of the parent, before the cut
   std::vector<int> new_fragments;
   SplitResult split;
   BreakagePattern pattern = BreakagePattern::global;

@@ -38,6 +38,17 @@ double boundingRadius_m(const ClusterGeometry &g, Vec2 &centroid) {
   return radius;
 }
 
+// Every fragment as a sieved piece: equivalent-circle diameter and area.
+std::vector<SizedPiece> fragmentPieces(const World &world) {
+  std::vector<SizedPiece> pieces;
+  for (int id : world.aliveFragments()) {
+    const Fragment &f = world.fragments()[id];
+    const double area = world.particle(f.particle).geometry.cellArea_m2() * double(f.cells.size());
+    pieces.push_back({equivalentDiameter_m(area), area});
+  }
+  return pieces;
+}
+
 class OedometerTest {
 public:
   OedometerTest(const OedometerDef &def, std::uint64_t seed)
@@ -281,6 +292,7 @@ OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn 
   result_.preparation_porosity =
       1.0 - result_.solid_area_m2 / (def_.width_m * result_.initial_height_m);
   snapshot(vtk_dir, "prepared");
+  result_.pieces_prepared = fragmentPieces(*world_);
 
   // Loading to the creep stress: the platen carries sigma W with its own weight.
   world_->setTimeStep(creep_time_step_s_, def_.damping_per_step / creep_time_step_s_);
@@ -351,6 +363,7 @@ OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn 
   }
   result_.end_time_s = time_s;
   result_.final_strain = result_.creep.back().axial_strain;
+  result_.pieces_final = fragmentPieces(*world_);
   snapshot(vtk_dir, "final");
   return result_;
 }

@@ -8,6 +8,7 @@
 // the bond-load model at that geometry (min_energy by default).
 #pragma once
 
+#include "analysis/psd.h"
 #include "bonds/bond_network.h"
 #include "contact/world_contacts.h"
 #include "crack/crack.h"
@@ -55,8 +56,6 @@ struct OedometerDef {
   int position_iterations = 8;
 };
 
-OedometerDef defaultOedometerDef(); ///< with the shipped grading loaded
-
 /// One row of creep.csv.
 struct CreepRow {
   double time_s = 0.0;
@@ -102,6 +101,8 @@ struct OedometerResult {
   std::vector<CreepRow> creep;
   std::vector<FailureRow> failures;
   std::vector<double> drawn_diameters_m;
+  std::vector<SizedPiece> pieces_prepared; ///< fragments (D_eq, area) after preparation
+  std::vector<SizedPiece> pieces_final;    ///< at the end
 };
 
 /// Progress of a long run: creep time, events so far, and a line of text.

@@ -2,6 +2,7 @@
 
 #include "record/files.h"
 #include "scenarios/crush_scenario.h"
+#include "scenarios/oedometer_scenario.h"
 
 #include <fmt/format.h>
 
@@ -12,7 +13,7 @@
 namespace rc {
 
 const std::vector<ScenarioKind> &scenarioKinds() {
-  static const std::vector<ScenarioKind> kinds = {crushScenarioKind()};
+  static const std::vector<ScenarioKind> kinds = {oedometerScenarioKind(), crushScenarioKind()};
   return kinds;
 }
 

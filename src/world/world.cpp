@@ -45,7 +45,9 @@ class World::ContactRecorder : public b2ContactListener {
 public:
   ContactRecorder(const Scale &scale, double time_step_s, std::vector<ContactPoint> &out)
       : scale_(scale), time_step_box2d_(time_step_s * scale.box2d_time_per_second), out_(out) {}
-  void setTimeStep(double time_step_s) { time_step_box2d_ = time_step_s * scale_.box2d_time_per_second; }
+  void setTimeStep(double time_step_s) {
+    time_step_box2d_ = time_step_s * scale_.box2d_time_per_second;
+  }
 
   void PostSolve(b2Contact *contact, const b2ContactImpulse *impulse) override {
     b2WorldManifold manifold;
@@ -214,8 +216,10 @@ void World::setTimeStep(double time_step_s, double damping_per_s) {
 void World::setGravity(const Vec2 &gravity_m_per_s2) {
   def_.gravity_m_per_s2 = gravity_m_per_s2;
   const Scale &s = def_.scale;
-  const double accel_scale = s.box2d_units_per_metre / (s.box2d_time_per_second * s.box2d_time_per_second);
-  world_->SetGravity(b2Vec2(float(gravity_m_per_s2.x() * accel_scale), float(gravity_m_per_s2.y() * accel_scale)));
+  const double accel_scale =
+      s.box2d_units_per_metre / (s.box2d_time_per_second * s.box2d_time_per_second);
+  world_->SetGravity(
+      b2Vec2(float(gravity_m_per_s2.x() * accel_scale), float(gravity_m_per_s2.y() * accel_scale)));
 }
 
 void World::setFragmentFriction(double friction) {

@@ -1,0 +1,305 @@
+#include "scenarios/oedometer_scenario.h"
+
+#include "analysis/weibull.h"
+#include "record/files.h"
+#include "scenarios/common_params.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <unistd.h>
+
+namespace rc {
+
+namespace {
+
+OedometerDef tableOneDefaults() {
+  OedometerDef d;
+  d.crack.max_length_ratio_A = 0.1;
+  d.crack.length_ratio_sd_s = 0.05;
+  d.crack.toughness_Pa_sqrt_m = 0.5e6;  // Table 1 (the text says 1.0 for limestone)
+  d.crack.threshold_Pa_sqrt_m = 0.15e6; // Table 1 (text: 0.3 K_c)
+  d.crack.charles_velocity_m_per_s = 0.1;
+  d.crack.charles_exponent_n = 25.0;
+  return d;
+}
+
+std::vector<ParamSpec> oedometerParams() {
+  const OedometerDef d = tableOneDefaults();
+  std::vector<ParamSpec> specs = {
+      numberParam("sample.width_m", "m", "specimen width", d.width_m, 1e-3, 100.0),
+      numberParam("sample.height_m", "m", "specimen height at the target porosity", d.height_m,
+                  1e-3, 100.0),
+      choiceParam("sample.grading_csv",
+                  "grading (size_m, percent_passing), relative to the scenario file",
+                  "../data/grading_5_40mm.csv", {}),
+      choiceParam("sample.shapes", "comma-separated cluster shapes, equal shares by number",
+                  "a,b,c,d", {}),
+      choiceParam("sample.cell_shape", "cell shape", toString(d.cell_shape), {"hexagon", "disk"}),
+      numberParam("sample.porosity", "", "target porosity: sets the solid area (1 - n) W H",
+                  d.target_porosity, 0.01, 0.9),
+      numberParam("sample.density_kg_per_m3", "kg/m^3", "solid density (specific gravity 2.64)",
+                  d.density_kg_per_m3, 1.0, 1e5),
+      numberParam("sample.gravity_m_per_s2", "m/s^2", "gravity", d.gravity_m_per_s2, 0.0, 1e3),
+      numberParam("sample.preparation_stress_Pa", "Pa", "platen stress during preparation",
+                  d.preparation_stress_Pa, 1.0, 1e9),
+      numberParam("sample.preparation_friction", "", "fragment friction during deposition",
+                  d.preparation_friction, 0.0, 10.0),
+      numberParam("contact.friction", "", "fragment-fragment friction coefficient", d.friction, 0.0,
+                  10.0),
+      numberParam("contact.wall_friction", "", "wall and platen friction coefficient",
+                  d.wall_friction, 0.0, 10.0),
+      numberParam("test.stress_Pa", "Pa", "vertical creep stress", d.stress_Pa, 1.0, 1e9),
+      numberParam("test.end_time_s", "s", "creep time to stop at", d.end_time_s, 1e-9, 1e20),
+      integerParam("test.max_events", "cap on failed cracks", d.max_events, 1, 1e9),
+      numberParam("test.local_breakage_max_fraction", "",
+                  "chip (local breakage) if the smallest piece holds at most this share of cells",
+                  d.local_breakage_max_fraction, 0.0, 0.5),
+      flagParam("output.vtk", "write VTK snapshots (initial, prepared, loaded, final)", true),
+      numberParam("numerics.step_ratio", "", "a dt^2 / r_min at the creep stress", d.step_ratio,
+                  1e-8, 0.1),
+      numberParam("numerics.damping_per_step", "", "velocity lost per step", d.damping_per_step,
+                  0.0, 0.9),
+      numberParam("numerics.strain_tolerance", "",
+                  "equilibrium: strain increment / accumulated strain", d.strain_tolerance, 1e-9,
+                  1.0),
+      numberParam("numerics.force_tolerance", "", "equilibrium: platen force imbalance / applied",
+                  d.force_tolerance, 1e-9, 1.0),
+      integerParam("numerics.check_every", "steps between equilibrium checks", d.check_every, 1,
+                   1e6),
+      integerParam("numerics.max_settle_steps", "step cap per equilibrium (warned)",
+                   d.max_settle_steps, 10, 1e9),
+      integerParam("numerics.velocity_iterations", "Box2D velocity iterations",
+                   d.velocity_iterations, 1, 10000),
+      integerParam("numerics.position_iterations", "Box2D position iterations",
+                   d.position_iterations, 1, 10000),
+  };
+  for (const auto &block :
+       {crackParamSpecs(d.crack),
+        stiffnessParamSpecs(d.bond, d.contact, d.bond_load, d.fragment_compliance)})
+    specs.insert(specs.end(), block.begin(), block.end());
+  return specs;
+}
+
+std::vector<std::string> splitList(const std::string &text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  for (std::string item; std::getline(stream, item, ',');)
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
+
+void writePsd(const std::vector<SizedPiece> &pieces, const std::string &path) {
+  // Sieves: a geometric series from the smallest to the largest piece.
+  double lo = 1e300, hi = 0.0;
+  for (const SizedPiece &p : pieces) {
+    lo = std::min(lo, p.size_m);
+    hi = std::max(hi, p.size_m);
+  }
+  std::vector<double> sieves;
+  constexpr int kSieves = 30;
+  for (int k = 0; k <= kSieves; ++k) sieves.push_back(lo * std::pow(hi / lo, double(k) / kSieves));
+  const std::vector<double> passing = percentPassing(pieces, sieves);
+  CsvTable table({"size_m", "percent_passing"});
+  for (std::size_t k = 0; k < sieves.size(); ++k) table.row().add(sieves[k]).add(passing[k]);
+  table.write(path);
+}
+
+void runOedometerScenario(const RunContext &context) {
+  namespace fs = std::filesystem;
+  const OedometerDef def = oedometerDef(context.params, context.scenario_file);
+  const fs::path out(context.out_dir);
+  const std::string vtk_dir = context.params.flag("output.vtk") ? (out / "vtk").string() : "";
+  if (!vtk_dir.empty()) fs::create_directories(vtk_dir);
+
+  // Progress: one updating line on a terminal, plain lines every 10 s otherwise.
+  const bool terminal = isatty(fileno(stderr));
+  const auto start = std::chrono::steady_clock::now();
+  double last_print = -1e9;
+  auto progress = [&](const OedometerResult &r) {
+    if (context.quiet || r.creep.empty()) return;
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (wall - last_print < (terminal ? 0.5 : 10.0)) return;
+    last_print = wall;
+    const CreepRow &row = r.creep.back();
+    const double log_t = row.time_s > 0.0 ? std::log10(row.time_s) : -INFINITY;
+    const double log_end = std::log10(def.end_time_s);
+    std::fprintf(stderr,
+                 "%srockcreep: log10 t/s %6.2f of %.1f  events %zu  bonds broken %d  fragments %d  "
+                 "clusters broken %d  strain %.4f  wall %.0f s%s",
+                 terminal ? "\r" : "", log_t, log_end, r.failures.size(), row.bonds_broken,
+                 row.fragments, row.clusters_broken, row.axial_strain, wall,
+                 terminal ? "   " : "\n");
+  };
+  const OedometerResult result = runOedometer(def, context.seed, vtk_dir, progress);
+  if (!context.quiet && terminal) std::fprintf(stderr, "\n");
+
+  CsvTable creep({"time_s", "steps", "axial_strain", "porosity", "kind", "bonds_broken",
+                  "fragments", "clusters_broken", "subcritical_cracks", "critical_cracks"});
+  for (const CreepRow &r : result.creep)
+    creep.row()
+        .add(r.time_s)
+        .add((long long)r.steps)
+        .add(r.axial_strain)
+        .add(r.porosity)
+        .add(r.kind)
+        .add(r.bonds_broken)
+        .add(r.fragments)
+        .add(r.clusters_broken)
+        .add(r.subcritical_cracks)
+        .add(r.critical_cracks);
+  creep.write((out / "creep.csv").string());
+
+  CsvTable events({"time_s", "particle", "bond", "bond_x_m", "bond_y_m", "K_I_Pa_sqrt_m",
+                   "K_II_Pa_sqrt_m", "theta0_deg", "Ke_over_Kc", "drawn_half_length_m",
+                   "half_length_m", "kind", "pattern", "pieces"});
+  for (const FailureRow &f : result.failures)
+    events.row()
+        .add(f.time_s)
+        .add(f.particle)
+        .add(f.bond)
+        .add(f.bond_point_m.x())
+        .add(f.bond_point_m.y())
+        .add(f.k.mode_I)
+        .add(f.k.mode_II)
+        .add(f.kink_angle_rad * 180.0 / 3.141592653589793)
+        .add(f.ke_over_kc)
+        .add(f.drawn_half_length_m)
+        .add(f.half_length_m)
+        .add(f.kind)
+        .add(f.pattern)
+        .add(f.pieces);
+  events.write((out / "events.csv").string());
+  writePsd(result.pieces_prepared, (out / "psd_initial.csv").string());
+  writePsd(result.pieces_final, (out / "psd_final.csv").string());
+
+  const CompressibilityIndex index = compressibilityIndex(result);
+  int subcritical = 0, critical = 0, local = 0;
+  for (const FailureRow &f : result.failures) {
+    (f.kind == "subcritical" ? subcritical : critical)++;
+    local += f.pattern == "local";
+  }
+  nlohmann::json summary;
+  summary["particles"] = result.particles;
+  summary["cells"] = result.cells;
+  summary["solid_area_m2"] = result.solid_area_m2;
+  summary["preparation_porosity"] = result.preparation_porosity;
+  summary["initial_height_m"] = result.initial_height_m;
+  summary["instantaneous_strain"] = result.instantaneous_strain;
+  summary["creep_strain"] = result.final_strain - result.instantaneous_strain;
+  summary["final_strain"] = result.final_strain;
+  summary["end_time_s"] = result.end_time_s;
+  summary["stop_reason"] = result.stop_reason;
+  summary["lambda_t"] = index.defined ? nlohmann::json(index.lambda_t) : nlohmann::json(nullptr);
+  summary["lambda_t_definition"] =
+      "(strain(t2) - strain(t1)) / ln(t2/t1), Eq. 14; t1 = first subcritical failure";
+  summary["lambda_t_t1_s"] = index.t1_s;
+  summary["lambda_t_t2_s"] = index.t2_s;
+  summary["lambda_t_fitted_slope"] = index.fitted_slope;
+  summary["failures"] = {{"critical", critical},
+                         {"subcritical", subcritical},
+                         {"local", local},
+                         {"global", int(result.failures.size()) - local}};
+  summary["clusters_broken"] = result.creep.empty() ? 0 : result.creep.back().clusters_broken;
+  summary["clusters_broken_instantaneous"] = [&] {
+    int broken = 0;
+    for (const CreepRow &r : result.creep)
+      if (r.kind == "loading" || r.kind == "critical")
+        broken = r.clusters_broken;
+      else
+        break;
+    return broken;
+  }();
+  summary["equilibria_at_step_cap"] = result.warnings_step_cap;
+  summary["run_time_s"] = {{"equilibration", result.time_settling_s},
+                           {"contact_forces", result.time_contacts_s},
+                           {"bond_solves", result.time_bonds_s},
+                           {"crack_evaluation", result.time_cracks_s}};
+  summary["psd"] = {{"size_measure", "equivalent-circle diameter sqrt(4 A / pi) of each fragment"},
+                    {"D50_initial_m", sizeAtPercentPassing(result.pieces_prepared, 50.0)},
+                    {"D50_final_m", sizeAtPercentPassing(result.pieces_final, 50.0)}};
+  writeJson((out / "summary.json").string(), summary);
+  if (result.warnings_step_cap > 0 && !context.quiet)
+    std::fprintf(stderr, "rockcreep: warning: %d equilibria stopped at numerics.max_settle_steps\n",
+                 result.warnings_step_cap);
+}
+
+} // namespace
+
+OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
+  OedometerDef d = tableOneDefaults();
+  d.width_m = p.number("sample.width_m");
+  d.height_m = p.number("sample.height_m");
+  d.grading = readGradingCsv(resolveScenarioPath(scenario_file, p.text("sample.grading_csv")));
+  d.shapes = splitList(p.text("sample.shapes"));
+  for (const std::string &shape : d.shapes)
+    if (std::find(clusterShapeNames().begin(), clusterShapeNames().end(), shape) ==
+        clusterShapeNames().end())
+      throw ScenarioError(fmt::format("key 'sample.shapes': unknown shape '{}'", shape));
+  if (d.shapes.empty()) throw ScenarioError("key 'sample.shapes' names no shape");
+  parseCellShape(p.text("sample.cell_shape"), d.cell_shape);
+  d.target_porosity = p.number("sample.porosity");
+  d.density_kg_per_m3 = p.number("sample.density_kg_per_m3");
+  d.gravity_m_per_s2 = p.number("sample.gravity_m_per_s2");
+  d.preparation_stress_Pa = p.number("sample.preparation_stress_Pa");
+  d.preparation_friction = p.number("sample.preparation_friction");
+  d.friction = p.number("contact.friction");
+  d.wall_friction = p.number("contact.wall_friction");
+  d.bond = bondStiffnessFrom(p);
+  d.contact = contactStiffnessFrom(p);
+  d.bond_load = bondLoadFrom(p);
+  d.fragment_compliance = p.flag("contact.fragment_compliance");
+  d.crack = crackParamsFrom(p);
+  d.stress_Pa = p.number("test.stress_Pa");
+  d.end_time_s = p.number("test.end_time_s");
+  d.max_events = int(p.integer("test.max_events"));
+  d.local_breakage_max_fraction = p.number("test.local_breakage_max_fraction");
+  d.step_ratio = p.number("numerics.step_ratio");
+  d.damping_per_step = p.number("numerics.damping_per_step");
+  d.strain_tolerance = p.number("numerics.strain_tolerance");
+  d.force_tolerance = p.number("numerics.force_tolerance");
+  d.check_every = int(p.integer("numerics.check_every"));
+  d.max_settle_steps = int(p.integer("numerics.max_settle_steps"));
+  d.velocity_iterations = int(p.integer("numerics.velocity_iterations"));
+  d.position_iterations = int(p.integer("numerics.position_iterations"));
+  return d;
+}
+
+CompressibilityIndex compressibilityIndex(const OedometerResult &result) {
+  CompressibilityIndex index;
+  std::vector<double> log_t, strain;
+  for (const CreepRow &r : result.creep) {
+    if (r.kind != "subcritical" && !(r.kind == "end" && !log_t.empty())) continue;
+    if (!index.defined) {
+      index.defined = true;
+      index.t1_s = r.time_s;
+      index.strain_t1 = r.axial_strain;
+    }
+    log_t.push_back(std::log(r.time_s));
+    strain.push_back(r.axial_strain);
+  }
+  if (!index.defined) return index;
+  index.t2_s = result.end_time_s;
+  index.strain_t2 = result.final_strain;
+  if (index.t2_s > index.t1_s)
+    index.lambda_t = (index.strain_t2 - index.strain_t1) / std::log(index.t2_s / index.t1_s);
+  else
+    index.defined = false;
+  if (log_t.size() >= 2 && log_t.front() != log_t.back())
+    index.fitted_slope = fitLine(log_t, strain).slope;
+  return index;
+}
+
+ScenarioKind oedometerScenarioKind() {
+  return {"oedometer_creep",
+          "confined specimen under constant vertical stress; event-driven creep of virtual cracks "
+          "(paper Sect. 5)",
+          oedometerParams, runOedometerScenario};
+}
+
+} // namespace rc
