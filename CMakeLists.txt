@@ -71,6 +71,7 @@ if(ROCKCREEP_BUILD_TESTS)
     tests/crush_test.cpp
     tests/min_energy_test.cpp
     tests/creep_clock_test.cpp
+    tests/oedometer_test.cpp
   )
   target_link_libraries(rockcreep_tests PRIVATE rockcreep::engine GTest::gtest_main)
   target_compile_definitions(rockcreep_tests PRIVATE

@@ -129,7 +129,7 @@ void OedometerTest::build() {
   world_def.friction = def_.preparation_friction;
   world_def.time_step_s = prep_step_s;
   world_def.linear_damping_per_s = world_def.angular_damping_per_s =
-      def_.damping_per_step / prep_step_s;
+      def_.preparation_damping_per_step / prep_step_s;
   world_def.velocity_iterations = def_.velocity_iterations;
   world_def.position_iterations = def_.position_iterations;
   world_ = std::make_unique<World>(world_def);
@@ -268,6 +268,11 @@ void OedometerTest::record(const char *kind, long steps, const std::vector<Crack
   std::vector<int> fragments_of(world_->particleCount(), 0);
   for (int id : world_->aliveFragments()) ++fragments_of[world_->fragments()[id].particle];
   for (int n : fragments_of) row.clusters_broken += n > 1 ? 1 : 0;
+  row.platen_stress_Pa = (boundaryContactForce_N(world_->contacts(), top_).y() -
+                          world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2) /
+                         def_.width_m;
+  for (const ContactPoint &c : world_->contacts())
+    row.max_overlap_m = std::max(row.max_overlap_m, -c.separation_m);
   for (const CrackEvaluation &c : cracks) {
     row.subcritical_cracks += c.state == CrackState::subcritical;
     row.critical_cracks += c.state == CrackState::critical;
@@ -285,6 +290,7 @@ OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn 
   world_->setBoundaryForce(top_, -(applied_force_N_ - 100.0 * platen_weight_N));
   long steps = settleEquilibrium();
   world_->setGravity(Vec2(0.0, -def_.gravity_m_per_s2));
+  world_->setTimeStep(world_->def().time_step_s, def_.damping_per_step / world_->def().time_step_s);
   world_->setBoundaryForce(top_, -(applied_force_N_ - platen_weight_N));
   world_->setFragmentFriction(def_.friction);
   steps += settleEquilibrium();

@@ -35,7 +35,7 @@ struct OedometerDef {
   BondStiffness bond{7e8, 7e8};
   ContactStiffness contact{7e8, 7e8};
   double friction = 0.7;             ///< fragment-fragment, during the test
-  double preparation_friction = 0.1; ///< during deposition, to pack densely
+  double preparation_friction = 0.7; ///< while depositing; 0.7 packs near n = 0.33
   double wall_friction = 0.0;        ///< walls and platens
   BondLoadModel bond_load = BondLoadModel::min_energy;
   bool fragment_compliance = false;      ///< min_energy: elastic fragments (costlier)
@@ -46,12 +46,13 @@ struct OedometerDef {
   double local_breakage_max_fraction = 0.2;
   int max_events = 100000;
   // Numerics.
-  double step_ratio = 0.002;      ///< a dt^2 / r_min at the creep stress
-  double damping_per_step = 0.05; ///< velocity lost per step
-  double strain_tolerance = 1e-3; ///< paper: strain increment / accumulated strain
-  double force_tolerance = 1e-3;  ///< platen: |contact force - applied| / applied
-  int check_every = 50;           ///< steps between equilibrium checks
-  int max_settle_steps = 20000;   ///< cap per equilibrium, with a warning
+  double step_ratio = 0.002;                   ///< a dt^2 / r_min at the creep stress
+  double damping_per_step = 0.05;              ///< velocity lost per step, at the test stresses
+  double preparation_damping_per_step = 0.002; ///< while depositing: light, or particles float down
+  double strain_tolerance = 1e-3;              ///< paper: strain increment / accumulated strain
+  double force_tolerance = 1e-3;               ///< platen: |contact force - applied| / applied
+  int check_every = 50;                        ///< steps between equilibrium checks
+  int max_settle_steps = 20000;                ///< cap per equilibrium, with a warning
   int velocity_iterations = 20;
   int position_iterations = 8;
 };
@@ -68,6 +69,8 @@ struct CreepRow {
   int clusters_broken = 0;
   int subcritical_cracks = 0;
   int critical_cracks = 0;
+  double platen_stress_Pa = 0.0; ///< carried by the contacts at this equilibrium
+  double max_overlap_m = 0.0;    ///< largest contact overlap at this equilibrium
 };
 
 /// One row of events.csv: one failed crack.

@@ -62,6 +62,9 @@ std::vector<ParamSpec> oedometerParams() {
       flagParam("output.vtk", "write VTK snapshots (initial, prepared, loaded, final)", true),
       numberParam("numerics.step_ratio", "", "a dt^2 / r_min at the creep stress", d.step_ratio,
                   1e-8, 0.1),
+      numberParam("numerics.preparation_damping_per_step", "",
+                  "velocity lost per step while depositing", d.preparation_damping_per_step, 0.0,
+                  0.9),
       numberParam("numerics.damping_per_step", "", "velocity lost per step", d.damping_per_step,
                   0.0, 0.9),
       numberParam("numerics.strain_tolerance", "",
@@ -140,7 +143,8 @@ void runOedometerScenario(const RunContext &context) {
   if (!context.quiet && terminal) std::fprintf(stderr, "\n");
 
   CsvTable creep({"time_s", "steps", "axial_strain", "porosity", "kind", "bonds_broken",
-                  "fragments", "clusters_broken", "subcritical_cracks", "critical_cracks"});
+                  "fragments", "clusters_broken", "subcritical_cracks", "critical_cracks",
+                  "platen_stress_Pa", "max_overlap_m"});
   for (const CreepRow &r : result.creep)
     creep.row()
         .add(r.time_s)
@@ -152,7 +156,9 @@ void runOedometerScenario(const RunContext &context) {
         .add(r.fragments)
         .add(r.clusters_broken)
         .add(r.subcritical_cracks)
-        .add(r.critical_cracks);
+        .add(r.critical_cracks)
+        .add(r.platen_stress_Pa)
+        .add(r.max_overlap_m);
   creep.write((out / "creep.csv").string());
 
   CsvTable events({"time_s", "particle", "bond", "bond_x_m", "bond_y_m", "K_I_Pa_sqrt_m",
@@ -261,6 +267,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   d.local_breakage_max_fraction = p.number("test.local_breakage_max_fraction");
   d.step_ratio = p.number("numerics.step_ratio");
   d.damping_per_step = p.number("numerics.damping_per_step");
+  d.preparation_damping_per_step = p.number("numerics.preparation_damping_per_step");
   d.strain_tolerance = p.number("numerics.strain_tolerance");
   d.force_tolerance = p.number("numerics.force_tolerance");
   d.check_every = int(p.integer("numerics.check_every"));

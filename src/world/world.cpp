@@ -62,6 +62,7 @@ public:
       point.normal_force_N = scale_.toNewtons(impulse->normalImpulses[i] / time_step_box2d_);
       point.tangent_force_N = scale_.toNewtons(impulse->tangentImpulses[i] / time_step_box2d_);
       point.friction = contact->GetFriction();
+      point.separation_m = scale_.toMetres(double(manifold.separations[i]));
       out_.push_back(point);
     }
   }

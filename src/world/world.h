@@ -45,7 +45,8 @@ struct ContactPoint {
   Vec2 normal; ///< unit, from a to b
   double normal_force_N = 0.0;
   double tangent_force_N = 0.0;
-  double friction = 0.0; ///< Coulomb coefficient of this pair (Box2D's mix)
+  double friction = 0.0;     ///< Coulomb coefficient of this pair (Box2D's mix)
+  double separation_m = 0.0; ///< gap between the surfaces; negative: overlap
 };
 
 /// A fragment: a connected set of one particle's cells and the intact bonds between them.

@@ -1,0 +1,103 @@
+#include "scenarios/oedometer_scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+using namespace rc;
+
+namespace {
+
+std::string scenario(const std::string &name) {
+  return std::string(ROCKCREEP_SOURCE_DIR) + "/scenarios/" + name;
+}
+
+// A specimen of a few tens of 5-10 mm clusters, a bounded number of events.
+OedometerDef tinySpecimen(const std::vector<std::string> &extra = {}) {
+  std::vector<std::string> sets = {"sample.width_m=0.035", "sample.height_m=0.035",
+                                   "test.max_events=25"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  const RunContext context = resolveScenario(scenario("oedometer_small.toml"), sets, "/tmp/unused");
+  return oedometerDef(context.params, context.scenario_file);
+}
+
+double pieceArea(const std::vector<SizedPiece> &pieces) {
+  double area = 0.0;
+  for (const SizedPiece &p : pieces) area += p.mass;
+  return area;
+}
+
+} // namespace
+
+TEST(Oedometer, TinySpecimenRunsWithPhysicalInvariants) {
+  const OedometerDef def = tinySpecimen();
+  const OedometerResult r = runOedometer(def, 3);
+  ASSERT_GT(r.particles, 10);
+  ASSERT_FALSE(r.creep.empty());
+  EXPECT_GT(r.failures.size(), 0u);
+  // Solid area is conserved through every split (relative 1e-12).
+  EXPECT_NEAR(pieceArea(r.pieces_final), r.solid_area_m2, 1e-12 * r.solid_area_m2);
+  EXPECT_NEAR(pieceArea(r.pieces_prepared), r.solid_area_m2, 1e-12 * r.solid_area_m2);
+  const double r_min = cellRadiusForDiameter_m(0.005);
+  for (std::size_t i = 0; i < r.creep.size(); ++i) {
+    const CreepRow &row = r.creep[i];
+    if (i > 0) {
+      // Creep time never runs backwards.
+      EXPECT_GE(row.time_s, r.creep[i - 1].time_s);
+      // Rigid fragments rearranging may dilate a little, never much: 2e-3.
+      EXPECT_GT(row.axial_strain, r.creep[i - 1].axial_strain - 2e-3) << i;
+    }
+    // Overlaps stay at Box2D's slop, far below a cell: 5 % of the smallest cell radius.
+    EXPECT_LT(row.max_overlap_m, 0.05 * r_min) << i;
+    // The servo holds the stress at each equilibrium within the force tolerance
+    // (10x for the rows where the step cap stopped the equilibrium first).
+    EXPECT_NEAR(row.platen_stress_Pa, def.stress_Pa, 10 * def.force_tolerance * def.stress_Pa) << i;
+  }
+  // Failures: K_e reached K_c, and every subcritical one after some creep time.
+  for (const FailureRow &f : r.failures) {
+    EXPECT_GE(f.ke_over_kc, 1.0 - 1e-6);
+    EXPECT_GE(f.half_length_m, f.drawn_half_length_m);
+    if (f.kind == "subcritical") {
+      EXPECT_GT(f.time_s, 0.0);
+    }
+  }
+}
+
+TEST(Oedometer, SameSeedSameCreepCurve) {
+  const OedometerDef def = tinySpecimen({"test.max_events=8"});
+  const OedometerResult a = runOedometer(def, 5), b = runOedometer(def, 5);
+  ASSERT_EQ(a.creep.size(), b.creep.size());
+  for (std::size_t i = 0; i < a.creep.size(); ++i) {
+    EXPECT_EQ(a.creep[i].time_s, b.creep[i].time_s);
+    EXPECT_EQ(a.creep[i].axial_strain, b.creep[i].axial_strain);
+    EXPECT_EQ(a.creep[i].steps, b.creep[i].steps);
+  }
+}
+
+TEST(Oedometer, CompressibilityIndexFollowsEquation14) {
+  OedometerResult r;
+  r.creep = {{0.0, 0, 0.001, 0.3, "loading"},
+             {10.0, 0, 0.002, 0.3, "subcritical"},
+             {1000.0, 0, 0.004, 0.3, "subcritical"},
+             {1e5, 0, 0.006, 0.3, "end"}};
+  r.end_time_s = 1e5;
+  r.final_strain = 0.006;
+  const CompressibilityIndex index = compressibilityIndex(r);
+  ASSERT_TRUE(index.defined);
+  EXPECT_DOUBLE_EQ(index.t1_s, 10.0);
+  EXPECT_NEAR(index.lambda_t, (0.006 - 0.002) / std::log(1e4), 1e-15);
+  EXPECT_NEAR(index.fitted_slope, 0.004 / std::log(1e4), 1e-12); // points on a line in ln t
+}
+
+TEST(Oedometer, BadGradingFileNamesFileAndLine) {
+  const auto path = std::filesystem::temp_directory_path() / "rc_bad_grading.csv";
+  { std::ofstream(path) << "size_m,percent_passing\n0.01,0\n0.005,100\n"; }
+  try {
+    readGradingCsv(path.string());
+    FAIL() << "no error";
+  } catch (const ScenarioError &e) {
+    EXPECT_NE(std::string(e.what()).find(path.string() + ":3"), std::string::npos) << e.what();
+  }
+}
