@@ -1,5 +1,11 @@
 #include "contact/world_contacts.h"
 
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+
+#include <cmath>
+#include <map>
+
 namespace rc {
 
 bool parseBondLoadModel(std::string_view text, BondLoadModel &out) {
@@ -96,6 +102,131 @@ std::vector<ContactPoint> minEnergyContactForces(const World &world,
   }
   if (report) *report = result;
   return out;
+}
+
+namespace {
+
+Vec2 tangentOf(const ContactPoint &c) {
+  return {c.normal.y(), -c.normal.x()};
+}
+double cross2(const Vec2 &a, const Vec2 &b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+// A body of the balance: fragment id, or -(boundary id + 2); -1 for none.
+int bodyKey(const BodyRef &ref) {
+  return ref.fragment >= 0 ? ref.fragment : -(ref.boundary + 2);
+}
+
+} // namespace
+
+std::vector<ContactPoint> pairSplitContactForces(const std::vector<ContactPoint> &contacts) {
+  std::map<std::pair<int, int>, std::vector<int>> pairs;
+  for (int i = 0; i < int(contacts.size()); ++i)
+    pairs[{bodyKey(contacts[i].a), bodyKey(contacts[i].b)}].push_back(i);
+  std::vector<ContactPoint> out = contacts;
+  for (const auto &[key, points] : pairs) {
+    const int m = int(points.size());
+    if (m < 2) continue; // one point: its force is what the pair needs
+    Vec2 centre = Vec2::Zero();
+    for (int i : points) centre += contacts[i].point_m;
+    centre /= m;
+    // Rows: F_x, F_y, M (about the points' centre, scaled by their spread) on side b.
+    double spread = 0.0;
+    for (int i : points) spread = std::max(spread, (contacts[i].point_m - centre).norm());
+    if (spread == 0.0) spread = 1.0;
+    Eigen::MatrixXd A(3, 2 * m);
+    Eigen::VectorXd f(2 * m);
+    for (int k = 0; k < m; ++k) {
+      const ContactPoint &c = contacts[points[k]];
+      const Vec2 arm = (c.point_m - centre) / spread;
+      const Vec2 t = tangentOf(c);
+      A.col(2 * k) << c.normal.x(), c.normal.y(), cross2(arm, c.normal);
+      A.col(2 * k + 1) << t.x(), t.y(), cross2(arm, t);
+      f[2 * k] = c.normal_force_N;
+      f[2 * k + 1] = c.tangent_force_N;
+    }
+    const Eigen::VectorXd resultant = A * f;
+    // Least norm: A^T (A A^T)^+ b, pseudo-inverse for collinear points.
+    const Eigen::VectorXd least =
+        A.transpose() * (A * A.transpose()).completeOrthogonalDecomposition().solve(resultant);
+    for (int k = 0; k < m; ++k) {
+      out[points[k]].normal_force_N = least[2 * k];
+      out[points[k]].tangent_force_N = least[2 * k + 1];
+    }
+  }
+  return out;
+}
+
+std::vector<ContactPoint> contactForces(BondLoadModel model, const World &world,
+                                        const std::vector<ContactPoint> &contacts,
+                                        const ContactStiffness &stiffness,
+                                        BondLoadSolver *fragment_compliance,
+                                        MinEnergyResult *report) {
+  switch (model) {
+  case BondLoadModel::box2d:
+    return contacts;
+  case BondLoadModel::pair_split:
+    return pairSplitContactForces(contacts);
+  default:
+    return minEnergyContactForces(world, contacts, stiffness, fragment_compliance, report);
+  }
+}
+
+double selfEquilibratedShare(const World &world, const std::vector<ContactPoint> &contacts) {
+  // Rows per body: F_x, F_y, M / L for fragments, F_y for force-controlled boundaries.
+  std::map<int, int> first_row;
+  int rows = 0;
+  double length = 0.0;
+  for (const ContactPoint &c : contacts)
+    for (const BodyRef &ref : {c.a, c.b}) {
+      const int key = bodyKey(ref);
+      if (ref.fragment < 0 && !world.boundaryIsForceControlled(ref.boundary)) continue;
+      if (first_row.emplace(key, rows).second) rows += ref.fragment >= 0 ? 3 : 1;
+      if (ref.fragment >= 0) length += (c.point_m - world.fragmentCentre_m(ref.fragment)).norm();
+    }
+  if (contacts.empty() || rows == 0) return 0.0;
+  length = std::max(length / double(contacts.size()), 1e-12);
+  const int n = 2 * int(contacts.size());
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::VectorXd f(n);
+  for (int i = 0; i < int(contacts.size()); ++i) {
+    const ContactPoint &c = contacts[i];
+    const Vec2 directions[2] = {c.normal, tangentOf(c)};
+    f[2 * i] = c.normal_force_N;
+    f[2 * i + 1] = c.tangent_force_N;
+    for (int k = 0; k < 2; ++k)
+      for (const auto &[ref, sign] : {std::pair{c.a, -1.0}, std::pair{c.b, 1.0}}) {
+        auto it = first_row.find(bodyKey(ref));
+        if (it == first_row.end()) continue;
+        const Vec2 d = sign * directions[k];
+        if (ref.fragment >= 0) {
+          entries.emplace_back(it->second, 2 * i + k, d.x());
+          entries.emplace_back(it->second + 1, 2 * i + k, d.y());
+          entries.emplace_back(it->second + 2, 2 * i + k,
+                               cross2(c.point_m - world.fragmentCentre_m(ref.fragment), d) /
+                                   length);
+        } else {
+          entries.emplace_back(it->second, 2 * i + k, d.y());
+        }
+      }
+  }
+  Eigen::SparseMatrix<double> A(rows, n);
+  A.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SparseMatrix<double> normal = A * A.transpose();
+  // A body's rows can be dependent (e.g. one contact point): a tiny ridge keeps
+  // the factorization defined without changing the projection measurably.
+  Eigen::SparseMatrix<double> ridge(rows, rows);
+  ridge.setIdentity();
+  normal += 1e-12 * ridge;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(normal);
+  const Eigen::VectorXd needed = A.transpose() * solver.solve(A * f);
+  double self = 0.0, total = 0.0;
+  for (int i = 0; i < int(contacts.size()); ++i) {
+    self += std::hypot(f[2 * i] - needed[2 * i], f[2 * i + 1] - needed[2 * i + 1]);
+    total += std::hypot(f[2 * i], f[2 * i + 1]);
+  }
+  return total > 0.0 ? self / total : 0.0;
 }
 
 } // namespace rc

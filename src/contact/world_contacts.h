@@ -1,5 +1,6 @@
-// Contact-force models of a settled world: Box2D's raw forces, or the
-// minimum-energy forces of its geometry (contact/min_energy.h).
+// Contact-force models of a settled world: Box2D's raw forces, a per-pair
+// minimum-norm redistribution, or the minimum-energy forces of its geometry
+// (contact/min_energy.h).
 #pragma once
 
 #include "bonds/bond_loads.h"
@@ -13,8 +14,9 @@ namespace rc {
 
 /// Where the contact forces that load the bonds come from.
 enum class BondLoadModel {
-  box2d,     ///< Box2D's impulses / dt, as solved (may hold locked-in squeeze)
-  min_energy ///< minimum complementary energy at Box2D's geometry (default once tested)
+  box2d,      ///< Box2D's impulses / dt, as solved (may hold locked-in squeeze)
+  pair_split, ///< per body pair: the minimum-norm forces with Box2D's net force and moment
+  min_energy  ///< minimum complementary energy at Box2D's geometry (the default)
 };
 bool parseBondLoadModel(std::string_view text, BondLoadModel &out);
 const char *toString(BondLoadModel model);
@@ -37,5 +39,22 @@ std::vector<ContactPoint> minEnergyContactForces(const World &world,
                                                  const ContactStiffness &stiffness,
                                                  BondLoadSolver *fragment_compliance = nullptr,
                                                  MinEnergyResult *report = nullptr);
+
+/// Per pair of bodies, the contact points' forces replaced by the minimum-norm
+/// set with the same net force and moment (cuts locked-in squeeze between two
+/// bodies, not squeeze loops through three or more; may leave tension).
+std::vector<ContactPoint> pairSplitContactForces(const std::vector<ContactPoint> &contacts);
+
+/// The contact forces of a model at the world's settled geometry.
+std::vector<ContactPoint> contactForces(BondLoadModel model, const World &world,
+                                        const std::vector<ContactPoint> &contacts,
+                                        const ContactStiffness &stiffness,
+                                        BondLoadSolver *fragment_compliance = nullptr,
+                                        MinEnergyResult *report = nullptr);
+
+/// Share of the contact force that is self-equilibrated (in the null space of
+/// the bodies' equilibrium): sum |f - f_needed| / sum |f|, f_needed the
+/// least-norm forces with the same net force and moment on every body.
+double selfEquilibratedShare(const World &world, const std::vector<ContactPoint> &contacts);
 
 } // namespace rc

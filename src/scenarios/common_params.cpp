@@ -62,7 +62,7 @@ std::vector<ParamSpec> stiffnessParamSpecs(const BondStiffness &bond,
       numberParam("contact.ks_N_per_m", "N/m", "contact shear stiffness", contact.shear_N_per_m,
                   1.0, 1e15),
       choiceParam("contact.bond_load", "contact forces that load the bonds", toString(bond_load),
-                  {"box2d", "min_energy"}),
+                  {"box2d", "pair_split", "min_energy"}),
       flagParam("contact.fragment_compliance",
                 "min_energy: add each fragment's bond-network compliance", fragment_compliance),
   };

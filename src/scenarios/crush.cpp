@@ -136,14 +136,12 @@ UnitLoadState CrushTest::settleAndEvaluate() {
   UnitLoadState state;
   state.rigid_gap_m = gap_m();
   std::vector<ContactPoint> contacts = world_.contacts();
-  if (def_.bond_load == BondLoadModel::min_energy) {
-    MinEnergyResult report;
-    contacts = minEnergyContactForces(world_, contacts,
-                                      {def_.contact_normal_N_per_m, def_.contact_shear_N_per_m},
-                                      def_.fragment_compliance ? &bond_loads_ : nullptr, &report);
-    result_.max_equilibrium_residual =
-        std::max(result_.max_equilibrium_residual, report.equilibrium_residual);
-  }
+  MinEnergyResult energy_report;
+  contacts = contactForces(def_.bond_load, world_, contacts,
+                           {def_.contact_normal_N_per_m, def_.contact_shear_N_per_m},
+                           def_.fragment_compliance ? &bond_loads_ : nullptr, &energy_report);
+  result_.max_equilibrium_residual =
+      std::max(result_.max_equilibrium_residual, energy_report.equilibrium_residual);
   const double carried = boundaryContactForce_N(contacts, top_).y();
   if (!(carried > 1e-6 * hold_force_N_)) return state; // nothing holds the platen up
   state.has_load_path = true;

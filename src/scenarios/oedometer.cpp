@@ -219,9 +219,8 @@ long OedometerTest::settleEquilibrium() {
 std::vector<CrackEvaluation> OedometerTest::evaluate() {
   auto start = Clock::now();
   std::vector<ContactPoint> contacts = world_->contacts();
-  if (def_.bond_load == BondLoadModel::min_energy)
-    contacts = minEnergyContactForces(*world_, contacts, def_.contact,
-                                      def_.fragment_compliance ? &bond_loads_ : nullptr);
+  contacts = contactForces(def_.bond_load, *world_, contacts, def_.contact,
+                           def_.fragment_compliance ? &bond_loads_ : nullptr);
   result_.time_contacts_s += secondsSince(start);
   start = Clock::now();
   const std::vector<FragmentBondForces> forces = bond_loads_.solve(*world_, contacts, 1.0, 1.0);
