@@ -4,6 +4,7 @@
 #include "bonds/bond_network.h"
 #include "scenarios/crush.h"
 #include "scenarios/crush_scenario.h"
+#include "scenarios/oedometer_scenario.h"
 
 #include <fmt/format.h>
 
@@ -11,6 +12,7 @@
 #include <cstring>
 #include <functional>
 #include <numeric>
+#include <string>
 
 using namespace rc;
 using Clock = std::chrono::steady_clock;
@@ -65,6 +67,38 @@ void benchCrushBatch(int particles) {
   row("crush_batch", particles, "failures_per_particle", double(failures) / particles, "cracks");
 }
 
+// Issue 3's side-by-side: one specimen at 1.14 MPa, every bond-load model.
+void benchBondLoads(double side_m) {
+  const std::string file = std::string(ROCKCREEP_SOURCE_DIR) + "/scenarios/oedometer_creep.toml";
+  const RunContext context = resolveScenario(
+      file, {fmt::format("sample.width_m={}", side_m), fmt::format("sample.height_m={}", side_m)},
+      "");
+  const OedometerDef def = oedometerDef(context.params, context.scenario_file);
+  const auto probes = probeBondLoads(
+      def, 1, {1.14e6},
+      {BondLoadModel::box2d, BondLoadModel::pair_split, BondLoadModel::min_energy}, true);
+  const std::vector<double> &reference = probes[2].equivalent_Pa_sqrt_m; // min_energy
+  std::vector<std::size_t> top(reference.size());
+  std::iota(top.begin(), top.end(), 0);
+  std::sort(top.begin(), top.end(), [&](auto a, auto b) { return reference[a] > reference[b]; });
+  top.resize(std::max<std::size_t>(1, top.size() / 100));
+  for (const BondLoadProbe &p : probes) {
+    const std::string scene = fmt::format("bond_loads_{}_clusters_{}", p.particles, p.model);
+    double worst = 0.0; // top 1 % of min_energy's K_e: largest relative difference
+    for (std::size_t i : top)
+      worst = std::max(worst, std::abs(p.equivalent_Pa_sqrt_m[i] / reference[i] - 1.0));
+    row(scene.c_str(), 1, "contacts", p.contacts, "points");
+    row(scene.c_str(), 1, "max_bond_tension", p.max_tension_Pa / 1e6, "MPa");
+    row(scene.c_str(), 1, "p99_bond_tension", p.p99_tension_Pa / 1e6, "MPa");
+    row(scene.c_str(), 1, "self_equilibrated_share", p.self_equilibrated_share, "1");
+    row(scene.c_str(), 1, "dormant", p.dormant, "1");
+    row(scene.c_str(), 1, "subcritical", p.subcritical, "1");
+    row(scene.c_str(), 1, "critical", p.critical, "1");
+    row(scene.c_str(), 1, "top1pct_Ke_vs_min_energy", worst, "1");
+    row(scene.c_str(), 1, "solve", p.solve_ms, "ms");
+  }
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
@@ -79,5 +113,9 @@ int main(int argc, char **argv) {
   fmt::print("scene,repeats,metric,value,unit\n");
   if (!*only || !std::strcmp(only, "bond_network")) benchBondNetwork();
   if (!*only || !std::strcmp(only, "crush_batch")) benchCrushBatch(30);
+  if (!*only || !std::strcmp(only, "bond_loads")) {
+    benchBondLoads(0.12);  // about 150 clusters
+    benchBondLoads(0.225); // about 550 clusters
+  }
   return 0;
 }

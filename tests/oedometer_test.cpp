@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 
 using namespace rc;
 
@@ -100,4 +102,48 @@ TEST(Oedometer, BadGradingFileNamesFileAndLine) {
   } catch (const ScenarioError &e) {
     EXPECT_NE(std::string(e.what()).find(path.string() + ":3"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+// Mean of the largest 1 % of the values (at least one).
+double topPercentMean(std::vector<double> values) {
+  std::sort(values.rbegin(), values.rend());
+  const std::size_t n = std::max<std::size_t>(1, values.size() / 100);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += values[i];
+  return sum / double(n);
+}
+
+} // namespace
+
+TEST(BondLoads, MinEnergyDoesNotDependOnBox2dForcesAndScalesWithStress) {
+  // One small specimen, loaded to 0.5 then 1.0 MPa. At each geometry the
+  // min-energy bond loads must not depend on the solver's start (Box2D's
+  // forces or zero): the top 1 % of K_e agree within 1 % bond by bond.
+  // Doubling the stress doubles them, up to gravity and the small
+  // rearrangement between the two equilibria (10 %).
+  const OedometerDef def = tinySpecimen();
+  const std::vector<BondLoadProbe> probes = probeBondLoads(
+      def, 3, {0.5e6, 1.0e6}, {BondLoadModel::box2d, BondLoadModel::min_energy}, true);
+  ASSERT_EQ(probes.size(), 6u);
+  for (int level = 0; level < 2; ++level) {
+    const BondLoadProbe &warm = probes[3 * level + 1], &cold = probes[3 * level + 2];
+    ASSERT_EQ(warm.model, "min_energy");
+    ASSERT_EQ(cold.model, "min_energy_cold");
+    std::vector<std::size_t> order(warm.equivalent_Pa_sqrt_m.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](auto a, auto b) {
+      return warm.equivalent_Pa_sqrt_m[a] > warm.equivalent_Pa_sqrt_m[b];
+    });
+    for (std::size_t k = 0; k < std::max<std::size_t>(1, order.size() / 100); ++k) {
+      const std::size_t i = order[k];
+      EXPECT_NEAR(cold.equivalent_Pa_sqrt_m[i], warm.equivalent_Pa_sqrt_m[i],
+                  0.01 * warm.equivalent_Pa_sqrt_m[i]);
+    }
+  }
+  const double ratio = topPercentMean(probes[4].equivalent_Pa_sqrt_m) /
+                       topPercentMean(probes[1].equivalent_Pa_sqrt_m);
+  EXPECT_NEAR(ratio, 2.0, 0.2);
+  EXPECT_NEAR(probes[4].p99_tension_Pa / probes[1].p99_tension_Pa, 2.0, 0.2);
 }

@@ -21,6 +21,7 @@ namespace rc {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr double kPreparationGravity = 100.0; ///< times g while depositing
 double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -54,9 +55,13 @@ public:
   OedometerTest(const OedometerDef &def, std::uint64_t seed)
       : def_(def), rng_(seed, 0), bond_loads_(def.bond) {}
   OedometerResult run(const std::string &vtk_dir, const ProgressFn &progress);
+  std::vector<BondLoadProbe> probe(const std::vector<double> &stresses_Pa,
+                                   const std::vector<BondLoadModel> &models, bool cold_start);
 
 private:
   void build();
+  long prepare();
+  long loadTo(double stress_Pa);
   long settleEquilibrium();
   std::vector<CrackEvaluation> evaluate();
   void fail(const CrackEvaluation &crack, double time_s, const char *kind);
@@ -116,8 +121,7 @@ void OedometerTest::build() {
   const double smallest_mass = def_.density_kg_per_m3 * 0.4 * d_min * d_min;
   const double accel = std::max(def_.stress_Pa * d_min / smallest_mass, def_.gravity_m_per_s2);
   creep_time_step_s_ = std::sqrt(def_.step_ratio * min_cell_radius_m_ / accel);
-  // Preparation: gravity boosted 100x so that deposition takes hundreds of steps.
-  constexpr double kPreparationGravity = 100.0;
+  // Preparation: gravity boosted so that deposition takes hundreds of steps.
   const double prep_accel = std::max(def_.preparation_stress_Pa * d_min / smallest_mass,
                                      kPreparationGravity * def_.gravity_m_per_s2);
   const double prep_step_s = std::sqrt(def_.step_ratio * min_cell_radius_m_ / prep_accel);
@@ -279,31 +283,39 @@ void OedometerTest::record(const char *kind, long steps, const std::vector<Crack
   result_.creep.push_back(row);
 }
 
-OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn &progress) {
-  build();
-  snapshot(vtk_dir, "initial");
-
-  // Preparation: deposit under boosted gravity at the preparation stress, no breakage.
-  const double platen_weight_N = world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2;
+long OedometerTest::prepare() {
+  // Deposit under boosted gravity at the preparation stress, no breakage; the
+  // platen's own weight counts in the stress it applies.
+  const double weight_N = world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2;
   applied_force_N_ = def_.preparation_stress_Pa * def_.width_m;
-  world_->setBoundaryForce(top_, -(applied_force_N_ - 100.0 * platen_weight_N));
+  world_->setBoundaryForce(top_, -(applied_force_N_ - kPreparationGravity * weight_N));
   long steps = settleEquilibrium();
   world_->setGravity(Vec2(0.0, -def_.gravity_m_per_s2));
   world_->setTimeStep(world_->def().time_step_s, def_.damping_per_step / world_->def().time_step_s);
-  world_->setBoundaryForce(top_, -(applied_force_N_ - platen_weight_N));
+  world_->setBoundaryForce(top_, -(applied_force_N_ - weight_N));
   world_->setFragmentFriction(def_.friction);
   steps += settleEquilibrium();
   result_.initial_height_m = gap_m();
   result_.preparation_porosity =
       1.0 - result_.solid_area_m2 / (def_.width_m * result_.initial_height_m);
-  snapshot(vtk_dir, "prepared");
   result_.pieces_prepared = fragmentPieces(*world_);
-
-  // Loading to the creep stress: the platen carries sigma W with its own weight.
   world_->setTimeStep(creep_time_step_s_, def_.damping_per_step / creep_time_step_s_);
-  applied_force_N_ = def_.stress_Pa * def_.width_m;
-  world_->setBoundaryForce(top_, -(applied_force_N_ - platen_weight_N));
-  steps += settleEquilibrium();
+  return steps;
+}
+
+long OedometerTest::loadTo(double stress_Pa) {
+  const double weight_N = world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2;
+  applied_force_N_ = stress_Pa * def_.width_m;
+  world_->setBoundaryForce(top_, -(applied_force_N_ - weight_N));
+  return settleEquilibrium();
+}
+
+OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn &progress) {
+  build();
+  snapshot(vtk_dir, "initial");
+  long steps = prepare();
+  snapshot(vtk_dir, "prepared");
+  steps += loadTo(def_.stress_Pa);
 
   // Instantaneous phase: every crack at K_c fails, cascade until none.
   double time_s = 0.0;
@@ -373,7 +385,71 @@ OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn 
   return result_;
 }
 
+std::vector<BondLoadProbe> OedometerTest::probe(const std::vector<double> &stresses_Pa,
+                                                const std::vector<BondLoadModel> &models,
+                                                bool cold_start) {
+  build();
+  prepare();
+  std::vector<BondLoadProbe> probes;
+  for (double stress : stresses_Pa) {
+    loadTo(stress);
+    const std::vector<ContactPoint> &raw = world_->contacts();
+    std::vector<std::pair<std::string, std::function<std::vector<ContactPoint>()>>> variants;
+    for (BondLoadModel model : models)
+      variants.emplace_back(toString(model), [&, model] {
+        return contactForces(model, *world_, raw, def_.contact,
+                             def_.fragment_compliance ? &bond_loads_ : nullptr);
+      });
+    if (cold_start)
+      variants.emplace_back("min_energy_cold", [&] {
+        std::vector<ContactPoint> zero = raw;
+        for (ContactPoint &c : zero) c.normal_force_N = c.tangent_force_N = 0.0;
+        return contactForces(BondLoadModel::min_energy, *world_, zero, def_.contact,
+                             def_.fragment_compliance ? &bond_loads_ : nullptr);
+      });
+    for (const auto &[name, compute] : variants) {
+      BondLoadProbe probe;
+      probe.stress_Pa = stress;
+      probe.model = name;
+      probe.particles = result_.particles;
+      probe.contacts = int(raw.size());
+      const auto start = Clock::now();
+      const std::vector<ContactPoint> contacts = compute();
+      probe.solve_ms = 1e3 * secondsSince(start);
+      probe.self_equilibrated_share = selfEquilibratedShare(*world_, contacts);
+      const std::vector<CrackEvaluation> cracks =
+          evaluateCracks(*world_, bond_loads_.solve(*world_, contacts, 1.0, 1.0), def_.crack);
+      std::vector<double> tension;
+      for (const CrackEvaluation &c : cracks) {
+        tension.push_back(c.normal_stress_Pa);
+        probe.equivalent_Pa_sqrt_m.push_back(c.mts.equivalent_Pa_sqrt_m);
+        probe.dormant += c.state == CrackState::dormant;
+        probe.subcritical += c.state == CrackState::subcritical;
+        probe.critical += c.state == CrackState::critical;
+      }
+      if (!cracks.empty()) {
+        probe.dormant /= double(cracks.size());
+        probe.subcritical /= double(cracks.size());
+        probe.critical /= double(cracks.size());
+        std::sort(tension.begin(), tension.end());
+        probe.max_tension_Pa = tension.back();
+        probe.p99_tension_Pa = tension[std::size_t(0.99 * double(tension.size() - 1))];
+      }
+      probes.push_back(std::move(probe));
+    }
+  }
+  return probes;
+}
+
 } // namespace
+
+std::vector<BondLoadProbe> probeBondLoads(const OedometerDef &def, std::uint64_t seed,
+                                          const std::vector<double> &stresses_Pa,
+                                          const std::vector<BondLoadModel> &models,
+                                          bool cold_start) {
+  OedometerTest test(def, seed);
+  return test.probe(stresses_Pa, models, cold_start);
+}
 
 OedometerResult runOedometer(const OedometerDef &def, std::uint64_t seed,
                              const std::string &vtk_dir, const ProgressFn &progress) {

@@ -115,4 +115,26 @@ using ProgressFn = std::function<void(const OedometerResult &)>;
 OedometerResult runOedometer(const OedometerDef &def, std::uint64_t seed,
                              const std::string &vtk_dir = "", const ProgressFn &progress = {});
 
+/// Bond loads of a prepared specimen at one stress under one bond-load model
+/// (no breakage): the figures that compare the models (DESIGN.md, issue 3).
+struct BondLoadProbe {
+  double stress_Pa = 0.0;
+  std::string model; ///< bond-load model; "min_energy_cold": started from zero forces
+  int particles = 0;
+  int contacts = 0;
+  double max_tension_Pa = 0.0; ///< largest bond normal stress (tension > 0)
+  double p99_tension_Pa = 0.0; ///< its 99th percentile over all bonds
+  double self_equilibrated_share = 0.0;
+  double dormant = 0.0, subcritical = 0.0, critical = 0.0; ///< fractions of the cracks
+  double solve_ms = 0.0;                    ///< contact forces of the model, wall time
+  std::vector<double> equivalent_Pa_sqrt_m; ///< K_e per crack, the same order for every model
+};
+
+/// Prepares one specimen, loads it to each stress in turn and measures every
+/// model at that geometry.
+std::vector<BondLoadProbe> probeBondLoads(const OedometerDef &def, std::uint64_t seed,
+                                          const std::vector<double> &stresses_Pa,
+                                          const std::vector<BondLoadModel> &models,
+                                          bool cold_start);
+
 } // namespace rc
