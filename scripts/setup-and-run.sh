@@ -6,4 +6,4 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"$(nproc)"
-./build/rockcreep run scenarios/single_particle_crush.toml --out runs/default
+./build/rockcreep run scenarios/oedometer_creep.toml --out runs/default
