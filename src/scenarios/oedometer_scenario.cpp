@@ -278,27 +278,26 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
 }
 
 CompressibilityIndex compressibilityIndex(const OedometerResult &result) {
+  // Creep strain starts with the first subcritical failure (t1) and runs to the end (t2).
   CompressibilityIndex index;
   std::vector<double> log_t, strain;
   for (const CreepRow &r : result.creep) {
-    if (r.kind != "subcritical" && !(r.kind == "end" && !log_t.empty())) continue;
-    if (!index.defined) {
-      index.defined = true;
+    if (r.kind != "subcritical") continue;
+    if (log_t.empty()) {
       index.t1_s = r.time_s;
       index.strain_t1 = r.axial_strain;
     }
     log_t.push_back(std::log(r.time_s));
     strain.push_back(r.axial_strain);
   }
-  if (!index.defined) return index;
   index.t2_s = result.end_time_s;
   index.strain_t2 = result.final_strain;
-  if (index.t2_s > index.t1_s)
-    index.lambda_t = (index.strain_t2 - index.strain_t1) / std::log(index.t2_s / index.t1_s);
-  else
-    index.defined = false;
-  if (log_t.size() >= 2 && log_t.front() != log_t.back())
-    index.fitted_slope = fitLine(log_t, strain).slope;
+  index.defined = !log_t.empty() && index.t2_s > index.t1_s;
+  if (!index.defined) return index;
+  index.lambda_t = (index.strain_t2 - index.strain_t1) / std::log(index.t2_s / index.t1_s);
+  log_t.push_back(std::log(index.t2_s));
+  strain.push_back(index.strain_t2);
+  index.fitted_slope = fitLine(log_t, strain).slope;
   return index;
 }
 
