@@ -1,4 +1,5 @@
 #include "contact/min_energy.h"
+#include "contact/world_contacts.h"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +10,16 @@ using Eigen::Vector2d;
 
 namespace {
 
-// Tolerances: the equilibrium rows are soft with weight 1e-9 (relative), so
-// statics holds to about 1e-9 of the load; 1e-7 leaves room for rounding.
-constexpr double kRelTol = 1e-7;
+// The closed forms are checked with stiff equilibrium rows (softness 1e-9,
+// feasible statics): statics holds to about 1e-9 of the load, and the 1/eps
+// conditioning of the solve leaves about 1e-7 of rounding; hence 1e-6. The
+// default softness (1e-7) is exercised on specimens.
+constexpr double kRelTol = 1e-6;
+MinEnergySettings exact() {
+  MinEnergySettings settings;
+  settings.equilibrium_softness = 1e-9;
+  return settings;
+}
 
 EnergyContact contact(int a, int b, Vector2d point, Vector2d normal, double mu = 0.0,
                       double compliance = 1.0 / 1.5e8) {
@@ -50,7 +58,7 @@ TEST(MinEnergy, ColumnUnderAPlatenCarriesExactlyThePlatenLoad) {
   problem.bodies.push_back(platen({0.0, 3.5 * h}, P));
   for (int k = 0; k < 4; ++k)
     for (double x : {-a, a}) problem.contacts.push_back(contact(k - 1, k, {x, k * h}, {0, 1}, 0.7));
-  const MinEnergyResult r = solveMinEnergy(problem);
+  const MinEnergyResult r = solveMinEnergy(problem, exact());
   ASSERT_TRUE(r.converged);
   for (std::size_t i = 0; i < problem.contacts.size(); ++i) {
     EXPECT_NEAR(r.normal_force_N[i], P / 2, kRelTol * P) << i;
@@ -70,7 +78,7 @@ TEST(MinEnergy, WedgedBodyLosesItsLockedInSqueeze) {
                       contact(-1, 0, {-0.005, 0.5 * h}, {1, 0}),
                       contact(-1, 0, {0.005, 0.5 * h}, {-1, 0})};
   const std::vector<double> start_n = {P, P, 4 * P, 4 * P}, start_t = {0, 0, 0, 0};
-  const MinEnergyResult r = solveMinEnergy(problem, {}, start_n, start_t);
+  const MinEnergyResult r = solveMinEnergy(problem, exact(), start_n, start_t);
   ASSERT_TRUE(r.converged);
   EXPECT_NEAR(r.normal_force_N[0], P, kRelTol * P);
   EXPECT_NEAR(r.normal_force_N[1], P, kRelTol * P);
@@ -89,7 +97,7 @@ TEST(MinEnergy, ThreeSpringsShareTheLoadAsCompatibilityRequires) {
   problem.bodies[0].external_moment_N_m = x0 * -P; // load applied at (x0, y_c)
   for (int i = 0; i < 3; ++i)
     problem.contacts.push_back(contact(-1, 0, {xs[i], 0}, {0, 1}, 0.5, 1.0 / ks[i]));
-  const MinEnergyResult r = solveMinEnergy(problem);
+  const MinEnergyResult r = solveMinEnergy(problem, exact());
   ASSERT_TRUE(r.converged);
   double s0 = 0, s1 = 0, s2 = 0;
   for (int i = 0; i < 3; ++i) {
@@ -115,7 +123,7 @@ TEST(MinEnergy, BlockOnAnInclineHoldsUpToTheFrictionLimit) {
     problem.bodies = {body({0, 0}, {0, -W})};
     problem.bodies[0].balance_moment = false;
     problem.contacts = {contact(-1, 0, {0, 0}, n, mu)};
-    const MinEnergyResult r = solveMinEnergy(problem);
+    const MinEnergyResult r = solveMinEnergy(problem, exact());
     ASSERT_TRUE(r.converged);
     EXPECT_NEAR(r.normal_force_N[0], W * std::cos(phi), kRelTol * W);
     // t = (n_y, -n_x) points up the slope; friction holds the block there.
@@ -130,7 +138,7 @@ TEST(MinEnergy, BlockOnAnInclineHoldsUpToTheFrictionLimit) {
   problem.bodies = {body({0, 0}, {0, -W})};
   problem.bodies[0].balance_moment = false;
   problem.contacts = {contact(-1, 0, {0, 0}, {-std::sin(phi), std::cos(phi)}, mu)};
-  const MinEnergyResult r = solveMinEnergy(problem);
+  const MinEnergyResult r = solveMinEnergy(problem, exact());
   EXPECT_GT(r.equilibrium_residual, 1e-3);
   EXPECT_NEAR(std::abs(r.tangent_force_N[0]), mu * r.normal_force_N[0], 1e-9 * W);
 }
@@ -143,11 +151,11 @@ TEST(MinEnergy, NoTensionOpensAContact) {
   problem.bodies = {body({0, 0.005}, {0, -P})};
   problem.bodies[0].external_moment_N_m = 1e-3 * -P; // load at x = 1 mm, inside
   problem.contacts = {contact(-1, 0, {-2e-3, 0}, {0, 1}), contact(-1, 0, {2e-3, 0}, {0, 1})};
-  MinEnergyResult r = solveMinEnergy(problem);
+  MinEnergyResult r = solveMinEnergy(problem, exact());
   EXPECT_NEAR(r.normal_force_N[0], 0.25 * P, kRelTol * P); // lever rule
   EXPECT_NEAR(r.normal_force_N[1], 0.75 * P, kRelTol * P);
   problem.bodies[0].external_moment_N_m = 3e-3 * -P; // load at x = 3 mm, outside
-  r = solveMinEnergy(problem);
+  r = solveMinEnergy(problem, exact());
   EXPECT_GE(r.normal_force_N[0], 0.0);
   EXPECT_EQ(r.contacts_open, 1);
   EXPECT_GT(r.equilibrium_residual, 1e-3);
@@ -170,7 +178,7 @@ TEST(MinEnergy, AnswerDoesNotDependOnTheStart) {
       contact(2, 3, {-0.001, 0.015}, {0, 1}, 0.0),
       contact(2, 3, {0.001, 0.015}, {0, 1}, 0.0),
   };
-  const MinEnergyResult cold = solveMinEnergy(problem);
+  const MinEnergyResult cold = solveMinEnergy(problem, exact());
   ASSERT_TRUE(cold.converged);
   for (int seed = 1; seed < 6; ++seed) {
     std::vector<double> n, t;
@@ -178,11 +186,22 @@ TEST(MinEnergy, AnswerDoesNotDependOnTheStart) {
       n.push_back(P * std::fmod(0.37 * seed * (i + 1), 3.0));
       t.push_back(P * (std::fmod(0.11 * seed * (i + 2), 1.0) - 0.5));
     }
-    const MinEnergyResult warm = solveMinEnergy(problem, {}, n, t);
+    const MinEnergyResult warm = solveMinEnergy(problem, exact(), n, t);
     ASSERT_TRUE(warm.converged);
     for (std::size_t i = 0; i < problem.contacts.size(); ++i) {
       EXPECT_NEAR(warm.normal_force_N[i], cold.normal_force_N[i], 1e-8 * P);
       EXPECT_NEAR(warm.tangent_force_N[i], cold.tangent_force_N[i], 1e-8 * P);
     }
   }
+}
+
+TEST(BondLoadModelNames, RoundTrip) {
+  for (BondLoadModel model :
+       {BondLoadModel::box2d, BondLoadModel::pair_split, BondLoadModel::min_energy}) {
+    BondLoadModel parsed = BondLoadModel::box2d;
+    ASSERT_TRUE(parseBondLoadModel(toString(model), parsed)) << toString(model);
+    EXPECT_EQ(parsed, model);
+  }
+  BondLoadModel unused;
+  EXPECT_FALSE(parseBondLoadModel("rigid", unused));
 }

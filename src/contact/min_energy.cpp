@@ -4,6 +4,7 @@
 #include <Eigen/SparseCore>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace rc {
@@ -29,18 +30,10 @@ struct Variables {
 
 // Scaled problem: minimise q(x) = 1/2 x^T D x + |J x - b|^2 / (2 eps), x >= 0.
 struct ScaledQp {
-  SparseMatrix energy;      ///< D, block diagonal
+  SparseMatrix energy;      ///< D: contact springs (+ fragment couplings)
   SparseMatrix equilibrium; ///< J
   Eigen::VectorXd rhs;      ///< b
   double softness = 1e-9;   ///< eps
-
-  double objective(const Eigen::VectorXd &x) const {
-    const Eigen::VectorXd residual = equilibrium * x - rhs;
-    return 0.5 * x.dot(energy * x) + residual.squaredNorm() / (2.0 * softness);
-  }
-  Eigen::VectorXd gradient(const Eigen::VectorXd &x) const {
-    return energy * x + equilibrium.transpose() * (equilibrium * x - rhs) / softness;
-  }
 };
 
 } // namespace
@@ -186,82 +179,123 @@ MinEnergyResult solveMinEnergy(const EnergyProblem &problem, const MinEnergySett
     }
   }
 
-  // Projected Newton (Bertsekas 1982) for bound constraints: Newton on the
-  // free variables, scaled gradient on those held at zero, Armijo search
-  // along the projection arc. Converges in a few iterations once the set of
-  // open and sliding contacts is found.
-  const Eigen::VectorXd diagonal = [&] {
-    Eigen::VectorXd d = qp.energy.diagonal();
-    for (int k = 0; k < qp.equilibrium.outerSize(); ++k)
-      for (SparseMatrix::InnerIterator it(qp.equilibrium, k); it; ++it)
-        d[it.col()] += it.value() * it.value() / qp.softness;
-    return d;
-  }();
-  for (result.iterations = 0; result.iterations < settings.max_iterations; ++result.iterations) {
-    const Eigen::VectorXd g = qp.gradient(x);
-    Eigen::VectorXd projected(vars.total);
-    for (int i = 0; i < vars.total; ++i)
-      projected[i] = x[i] - std::max(0.0, x[i] - g[i] / diagonal[i]);
-    const double stationarity = projected.lpNorm<Eigen::Infinity>();
-    if (stationarity <= settings.tolerance) {
-      result.converged = true;
-      break;
-    }
-    const double active_threshold = std::min(1e-3, stationarity);
-    std::vector<int> free_index(vars.total, -1), free_vars;
-    for (int i = 0; i < vars.total; ++i)
-      if (!(x[i] <= active_threshold && g[i] > 0.0)) {
-        free_index[i] = int(free_vars.size());
-        free_vars.push_back(i);
-      }
-    // Newton step on the free variables through the quasi-definite system
-    // [D_FF J_F^T; J_F -eps I] [d; y] = [-g_F; 0], better conditioned than
-    // D + J^T J / eps itself.
-    Eigen::VectorXd step = Eigen::VectorXd::Zero(vars.total);
-    for (int i = 0; i < vars.total; ++i)
-      if (free_index[i] < 0) step[i] = -g[i] / diagonal[i];
-    if (!free_vars.empty()) {
-      const int nf = int(free_vars.size());
+  // Primal-dual interior point method (Mehrotra predictor-corrector) on
+  //   min 1/2 x^T D x + |J x - b|^2 / (2 eps),  x >= 0,
+  // with y = (J x - b) / eps and multipliers z >= 0 of the bounds. Each step
+  // solves the quasi-definite system [D + Z/X, J^T; J, -eps I], which LDL^T
+  // factors stably; the number of steps hardly grows with the problem (the
+  // active-set and projected-Newton methods tried first crawled at 500
+  // clusters, where many contacts open, close and slide at once).
+  const int n = vars.total;
+  // Interior start: the given forces pushed inside the cone.
+  Eigen::VectorXd z = Eigen::VectorXd::Ones(n), y = Eigen::VectorXd::Zero(rows);
+  {
+    const double floor = std::max(1e-2 * x.lpNorm<Eigen::Infinity>(), 1e-3);
+    x = x.cwiseMax(floor);
+  }
+  const double scale = std::max({1.0, qp.rhs.lpNorm<Eigen::Infinity>()});
+  auto solveStep = [&](const Eigen::VectorXd &rhs_x, const Eigen::VectorXd &rhs_y,
+                       Eigen::SimplicialLDLT<SparseMatrix> &solver, bool factor) {
+    if (factor) {
       std::vector<Triplet> kkt;
       for (int k = 0; k < qp.energy.outerSize(); ++k)
         for (SparseMatrix::InnerIterator it(qp.energy, k); it; ++it)
-          if (free_index[it.row()] >= 0 && free_index[it.col()] >= 0)
-            kkt.emplace_back(free_index[it.row()], free_index[it.col()], it.value());
+          kkt.emplace_back(int(it.row()), int(it.col()), it.value());
+      for (int i = 0; i < n; ++i) kkt.emplace_back(i, i, z[i] / x[i]);
       for (int k = 0; k < qp.equilibrium.outerSize(); ++k)
-        for (SparseMatrix::InnerIterator it(qp.equilibrium, k); it; ++it)
-          if (free_index[it.col()] >= 0) {
-            kkt.emplace_back(nf + int(it.row()), free_index[it.col()], it.value());
-            kkt.emplace_back(free_index[it.col()], nf + int(it.row()), it.value());
-          }
-      for (int r = 0; r < rows; ++r) kkt.emplace_back(nf + r, nf + r, -qp.softness);
-      SparseMatrix system(nf + rows, nf + rows);
+        for (SparseMatrix::InnerIterator it(qp.equilibrium, k); it; ++it) {
+          kkt.emplace_back(n + int(it.row()), int(it.col()), it.value());
+          kkt.emplace_back(int(it.col()), n + int(it.row()), it.value());
+        }
+      for (int r = 0; r < rows; ++r) kkt.emplace_back(n + r, n + r, -qp.softness);
+      SparseMatrix system(n + rows, n + rows);
       system.setFromTriplets(kkt.begin(), kkt.end());
-      Eigen::SimplicialLDLT<SparseMatrix> solver(system);
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf + rows);
-      for (int k = 0; k < nf; ++k) rhs[k] = -g[free_vars[k]];
-      const Eigen::VectorXd solution = solver.solve(rhs);
-      if (solver.info() != Eigen::Success) break;
-      for (int k = 0; k < nf; ++k) step[free_vars[k]] = solution[k];
+      solver.compute(system);
     }
-    const double q0 = qp.objective(x);
+    Eigen::VectorXd rhs(n + rows);
+    rhs << rhs_x, rhs_y;
+    return Eigen::VectorXd(solver.solve(rhs));
+  };
+  auto stepToBoundary = [](const Eigen::VectorXd &v, const Eigen::VectorXd &dv) {
     double alpha = 1.0;
-    Eigen::VectorXd trial = x;
-    bool accepted = false;
-    for (int tries = 0; tries < 60; ++tries, alpha *= 0.5) {
-      trial = (x + alpha * step).cwiseMax(0.0);
-      double predicted = 0.0;
-      for (int i = 0; i < vars.total; ++i)
-        predicted += free_index[i] >= 0 ? -alpha * g[i] * step[i] : g[i] * (x[i] - trial[i]);
-      if (q0 - qp.objective(trial) >= 1e-4 * predicted) {
-        accepted = true;
-        break;
-      }
-    }
-    if (!accepted) { // no further decrease in double precision: as converged as it gets
-      result.converged = stationarity <= 1e3 * settings.tolerance;
+    for (int i = 0; i < v.size(); ++i)
+      if (dv[i] < 0.0) alpha = std::min(alpha, -v[i] / dv[i]);
+    return alpha;
+  };
+  Eigen::SimplicialLDLT<SparseMatrix> solver;
+  for (result.iterations = 0; result.iterations < settings.max_iterations; ++result.iterations) {
+    const Eigen::VectorXd r_dual = qp.energy * x + qp.equilibrium.transpose() * y - z;
+    const Eigen::VectorXd r_primal = qp.equilibrium * x - qp.softness * y - qp.rhs;
+    const double mu = x.dot(z) / n;
+    if (r_dual.lpNorm<Eigen::Infinity>() <= settings.tolerance * scale &&
+        r_primal.lpNorm<Eigen::Infinity>() <= settings.tolerance * scale &&
+        mu <= settings.tolerance * scale) {
+      result.converged = true;
       break;
     }
-    x = trial;
+    // Predictor (affine scaling), then the centred corrector on the same factors.
+    const Eigen::VectorXd r_comp = x.cwiseProduct(z);
+    Eigen::VectorXd sol = solveStep(-r_dual - r_comp.cwiseQuotient(x), -r_primal, solver, true);
+    if (solver.info() != Eigen::Success) break;
+    Eigen::VectorXd dx = sol.head(n);
+    Eigen::VectorXd dz = -(r_comp + z.cwiseProduct(dx)).cwiseQuotient(x);
+    const double ap = stepToBoundary(x, dx), ad = stepToBoundary(z, dz);
+    const double mu_aff = (x + ap * dx).dot(z + ad * dz) / n;
+    const double sigma = std::pow(mu_aff / mu, 3.0);
+    const Eigen::VectorXd r_centred =
+        r_comp + dx.cwiseProduct(dz) - Eigen::VectorXd::Constant(n, sigma * mu);
+    sol = solveStep(-r_dual - r_centred.cwiseQuotient(x), -r_primal, solver, false);
+    dx = sol.head(n);
+    const Eigen::VectorXd dy = sol.tail(rows);
+    dz = -(r_centred + z.cwiseProduct(dx)).cwiseQuotient(x);
+    const double step_x = std::min(1.0, 0.995 * stepToBoundary(x, dx));
+    const double step_z = std::min(1.0, 0.995 * stepToBoundary(z, dz));
+    x += step_x * dx;
+    y += step_z * dy;
+    z += step_z * dz;
+  }
+
+  // Polish: the interior answer sits a sqrt(mu) away from its bounds; one solve
+  // on the identified free set puts open contacts and sliding directions at
+  // exactly zero, kept if it satisfies the optimality conditions.
+  if (result.converged) {
+    std::vector<int> free_index(n, -1), free_vars;
+    for (int i = 0; i < n; ++i)
+      if (x[i] * qp.energy.coeff(i, i) >= z[i]) {
+        free_index[i] = int(free_vars.size());
+        free_vars.push_back(i);
+      }
+    const int nf = int(free_vars.size());
+    std::vector<Triplet> kkt;
+    for (int k = 0; k < qp.energy.outerSize(); ++k)
+      for (SparseMatrix::InnerIterator it(qp.energy, k); it; ++it)
+        if (free_index[it.row()] >= 0 && free_index[it.col()] >= 0)
+          kkt.emplace_back(free_index[it.row()], free_index[it.col()], it.value());
+    for (int k = 0; k < qp.equilibrium.outerSize(); ++k)
+      for (SparseMatrix::InnerIterator it(qp.equilibrium, k); it; ++it)
+        if (free_index[it.col()] >= 0) {
+          kkt.emplace_back(nf + int(it.row()), free_index[it.col()], it.value());
+          kkt.emplace_back(free_index[it.col()], nf + int(it.row()), it.value());
+        }
+    for (int r = 0; r < rows; ++r) kkt.emplace_back(nf + r, nf + r, -qp.softness);
+    SparseMatrix system(nf + rows, nf + rows);
+    system.setFromTriplets(kkt.begin(), kkt.end());
+    Eigen::SimplicialLDLT<SparseMatrix> polish(system);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf + rows);
+    rhs.tail(rows) = qp.rhs;
+    const Eigen::VectorXd sol = polish.solve(rhs);
+    if (polish.info() == Eigen::Success) {
+      Eigen::VectorXd candidate = Eigen::VectorXd::Zero(n);
+      for (int k = 0; k < nf; ++k) candidate[free_vars[k]] = sol[k];
+      const Eigen::VectorXd multipliers =
+          qp.energy * candidate + qp.equilibrium.transpose() * sol.tail(rows);
+      const double slack = 1e-9 * std::max(1.0, x.lpNorm<Eigen::Infinity>());
+      bool optimal = true;
+      for (int i = 0; i < n && optimal; ++i)
+        optimal = free_index[i] >= 0 ? candidate[i] >= -slack
+                                     : multipliers[i] >= -slack * qp.energy.coeff(i, i);
+      if (optimal) x = candidate.cwiseMax(0.0);
+    }
   }
 
   // Back to forces, and the statistics a caller reports.
@@ -275,9 +309,11 @@ MinEnergyResult solveMinEnergy(const EnergyProblem &problem, const MinEnergySett
     }
     result.normal_force_N[i] = fn * force_ref;
     result.tangent_force_N[i] = ft * force_ref;
-    if (fn <= 0.0)
+    // The interior-point answer is never exactly on a bound: count to 1e-9.
+    const double tiny = 1e-9 * x.lpNorm<Eigen::Infinity>();
+    if (fn <= tiny)
       ++result.contacts_open;
-    else if (vars.count[i] == 2 && std::min(x[vars.first[i]], x[vars.first[i] + 1]) <= 0.0)
+    else if (vars.count[i] == 2 && std::min(x[vars.first[i]], x[vars.first[i] + 1]) <= tiny)
       ++result.contacts_on_cone;
   }
   const Eigen::VectorXd residual = qp.equilibrium * x - qp.rhs;

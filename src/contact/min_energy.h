@@ -56,11 +56,14 @@ struct EnergyProblem {
 
 struct MinEnergySettings {
   /// Weight of the equilibrium rows against the energy, relative (dimensionless
-  /// after scaling by the load and the stiffness): the equilibrium residual is
-  /// about this times the forces. 1e-7 in the prototype.
-  double equilibrium_softness = 1e-9;
-  double tolerance = 1e-12; ///< on the scaled projected gradient
-  int max_iterations = 200;
+  /// after scaling by the load and the stiffness): where statics is feasible the
+  /// residual is about this times the contact displacements. Much smaller values
+  /// make the multipliers of bodies that cannot be balanced (a rattler on one
+  /// point) so large that the solve stalls; 1e-6 and 1e-7 give the same forces
+  /// to 0.2 % on a 541-cluster specimen, 1e-5 does not.
+  double equilibrium_softness = 1e-7;
+  double tolerance = 1e-10; ///< on the scaled KKT residuals and complementarity
+  int max_iterations = 100; ///< interior-point steps; 20-40 is typical
 };
 
 struct MinEnergyResult {

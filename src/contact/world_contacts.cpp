@@ -9,17 +9,25 @@
 namespace rc {
 
 bool parseBondLoadModel(std::string_view text, BondLoadModel &out) {
-  if (text == "box2d")
-    out = BondLoadModel::box2d;
-  else if (text == "min_energy")
-    out = BondLoadModel::min_energy;
-  else
-    return false;
-  return true;
+  for (BondLoadModel model :
+       {BondLoadModel::box2d, BondLoadModel::pair_split, BondLoadModel::min_energy})
+    if (text == toString(model)) {
+      out = model;
+      return true;
+    }
+  return false;
 }
 
 const char *toString(BondLoadModel model) {
-  return model == BondLoadModel::box2d ? "box2d" : "min_energy";
+  switch (model) {
+  case BondLoadModel::box2d:
+    return "box2d";
+  case BondLoadModel::pair_split:
+    return "pair_split";
+  case BondLoadModel::min_energy:
+    break;
+  }
+  return "min_energy";
 }
 
 std::vector<ContactPoint> minEnergyContactForces(const World &world,
