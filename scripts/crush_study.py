@@ -77,6 +77,7 @@ def main():
         print("| bond load | first sigma_0 | first m | peak sigma_0 | peak m | uncracked | wall s |")
         print("|---|---|---|---|---|---|---|")
         for name, sets in [("box2d", {"contact.bond_load": "box2d"}),
+                           ("pair_split", {"contact.bond_load": "pair_split"}),
                            ("min_energy, rigid fragments", {"contact.bond_load": "min_energy",
                                                             "contact.fragment_compliance": "false"}),
                            ("min_energy, elastic fragments", {"contact.bond_load": "min_energy"})]:
