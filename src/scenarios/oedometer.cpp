@@ -99,9 +99,9 @@ void OedometerTest::build() {
     cells_of[shape] = makeCluster(shape, 1.0, def_.cell_shape).cellCount();
   const double unit_cell_area =
       makeCluster("hex61", 1.0, def_.cell_shape).cellArea_m2(); // for D = 1 m
-  result_.solid_area_m2 = (1.0 - def_.target_porosity) * def_.width_m * def_.height_m;
+  const double target_solid_m2 = (1.0 - def_.target_porosity) * def_.width_m * def_.height_m;
   std::vector<GradedParticle> drawn = drawGradedParticles(
-      def_.grading, result_.solid_area_m2, def_.shapes,
+      def_.grading, target_solid_m2, def_.shapes,
       [&](const std::string &shape, double d) { return cells_of[shape] * unit_cell_area * d * d; },
       rng_.get());
   std::stable_sort(drawn.begin(), drawn.end(),
