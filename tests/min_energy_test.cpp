@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+#include <gsl/gsl_rng.h>
 
 using namespace rc;
 using Eigen::Vector2d;
@@ -204,4 +208,134 @@ TEST(BondLoadModelNames, RoundTrip) {
   }
   BondLoadModel unused;
   EXPECT_FALSE(parseBondLoadModel("rigid", unused));
+}
+
+namespace {
+
+// Independent reference for tiny problems: enumerate which force components
+// vanish, solve each equality-constrained problem densely, keep the feasible
+// one of least objective. Variables per contact: f_n and f_t; the cone
+// |f_t| <= mu f_n becomes, for each sign of sliding, f_t = +-mu f_n.
+struct Reference {
+  std::vector<double> fn, ft;
+};
+
+Reference bruteForce(const EnergyProblem &p, double softness_weight) {
+  const int m = int(p.contacts.size());
+  // Rows: F_x, F_y, M per body (all bodies balanced in these tests).
+  const int rows = 3 * int(p.bodies.size());
+  double best = std::numeric_limits<double>::infinity();
+  Reference out{std::vector<double>(m, 0.0), std::vector<double>(m, 0.0)};
+  // Each contact: 0 open, 1 stick (fn, ft free), 2 slide + (ft = mu fn), 3 slide -.
+  std::vector<int> state(m, 0);
+  const int combos = int(std::pow(4, m));
+  for (int code = 0; code < combos; ++code) {
+    int c = code;
+    for (int i = 0; i < m; ++i, c /= 4) state[i] = c % 4;
+    // Unknowns: per stick contact 2, per sliding contact 1.
+    std::vector<std::pair<int, int>> unknowns; // (contact, kind: 0 fn, 1 ft, 2 slide+, 3 slide-)
+    for (int i = 0; i < m; ++i) {
+      if (state[i] == 1) {
+        unknowns.push_back({i, 0});
+        unknowns.push_back({i, 1});
+      } else if (state[i] >= 2) {
+        if (p.contacts[i].friction == 0.0) goto next;
+        unknowns.push_back({i, state[i]});
+      }
+    }
+    {
+      const int n = int(unknowns.size());
+      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, n), C = Eigen::MatrixXd::Zero(n, n);
+      Eigen::VectorXd b(rows);
+      for (std::size_t k = 0; k < p.bodies.size(); ++k) {
+        b[3 * k] = -p.bodies[k].external_force_N.x();
+        b[3 * k + 1] = -p.bodies[k].external_force_N.y();
+        b[3 * k + 2] = -p.bodies[k].external_moment_N_m;
+      }
+      auto forceOf = [&](int u, double &dfn, double &dft) {
+        const auto [i, kind] = unknowns[u];
+        const double mu = p.contacts[i].friction;
+        dfn = kind == 1 ? 0.0 : 1.0;
+        dft = kind == 0 ? 0.0 : kind == 1 ? 1.0 : kind == 2 ? mu : -mu;
+      };
+      for (int u = 0; u < n; ++u) {
+        const EnergyContact &ct = p.contacts[unknowns[u].first];
+        double dfn, dft;
+        forceOf(u, dfn, dft);
+        const Eigen::Vector2d t(ct.normal.y(), -ct.normal.x());
+        const Eigen::Vector2d f = dfn * ct.normal + dft * t;
+        for (int side = 0; side < 2; ++side) {
+          const int body = side ? ct.body_b : ct.body_a;
+          if (body < 0) continue;
+          const double s = side ? 1.0 : -1.0;
+          const Eigen::Vector2d arm = ct.point_m - p.bodies[body].centre_m;
+          A(3 * body, u) += s * f.x();
+          A(3 * body + 1, u) += s * f.y();
+          A(3 * body + 2, u) += s * (arm.x() * f.y() - arm.y() * f.x());
+        }
+        for (int v = 0; v < n; ++v) {
+          if (unknowns[v].first != unknowns[u].first) continue;
+          double gfn, gft;
+          forceOf(v, gfn, gft);
+          C(u, v) +=
+              dfn * gfn * ct.normal_compliance_m_per_N + dft * gft * ct.tangent_compliance_m_per_N;
+        }
+      }
+      // Stiff least squares on the equilibrium plus the energy.
+      const Eigen::MatrixXd H = C + softness_weight * A.transpose() * A;
+      const Eigen::VectorXd x = H.ldlt().solve(softness_weight * A.transpose() * b);
+      bool feasible = true;
+      std::vector<double> fn(m, 0.0), ft(m, 0.0);
+      for (int u = 0; u < n; ++u) {
+        double dfn, dft;
+        forceOf(u, dfn, dft);
+        fn[unknowns[u].first] += dfn * x[u];
+        ft[unknowns[u].first] += dft * x[u];
+      }
+      for (int i = 0; i < m; ++i)
+        feasible = feasible && fn[i] >= -1e-9 &&
+                   std::abs(ft[i]) <= p.contacts[i].friction * fn[i] + 1e-9 * (1 + fn[i]);
+      const double objective =
+          0.5 * x.dot(C * x) + 0.5 * softness_weight * (A * x - b).squaredNorm();
+      if (feasible && objective < best) {
+        best = objective;
+        out = {fn, ft};
+      }
+    }
+  next:;
+  }
+  return out;
+}
+
+} // namespace
+
+TEST(MinEnergy, AgreesWithBruteForceOnRandomSmallProblems) {
+  // Two bodies on the ground and against each other, random contact geometry
+  // and loads: the interior-point answer must match the enumerated optimum
+  // (relative 1e-5: both solve the same stiff penalty to about that).
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 17);
+  for (int trial = 0; trial < 20; ++trial) {
+    EnergyProblem problem;
+    const double P = 1e4;
+    problem.bodies = {body({-0.01, 0.01}, {0.2 * P * (gsl_rng_uniform(rng) - 0.5), -P}),
+                      body({0.01, 0.01}, {0.2 * P * (gsl_rng_uniform(rng) - 0.5), -P})};
+    problem.bodies[0].external_moment_N_m = 0.002 * P * (gsl_rng_uniform(rng) - 0.5);
+    for (int k = 0; k < 2; ++k)
+      for (double dx : {-0.006, 0.006})
+        problem.contacts.push_back(contact(-1, k, {problem.bodies[k].centre_m.x() + dx, 0.0},
+                                           {0.3 * (gsl_rng_uniform(rng) - 0.5), 1.0}, 0.5));
+    problem.contacts.push_back(
+        contact(0, 1, {0.0, 0.012}, {1.0, 0.2 * (gsl_rng_uniform(rng) - 0.5)}, 0.5));
+    const MinEnergyResult r = solveMinEnergy(problem, exact());
+    // The loads are within what the supports and friction can carry, so both
+    // answers are the exact statics; the reference's rows weigh 1e10 times the
+    // compliance (stiff, yet well inside double precision).
+    const Reference ref = bruteForce(problem, 1e10 / 1.5e8); // 1e10 times the compliance
+    for (std::size_t i = 0; i < problem.contacts.size(); ++i) {
+      EXPECT_NEAR(r.normal_force_N[i], ref.fn[i], 1e-5 * P) << trial << " " << i;
+      EXPECT_NEAR(r.tangent_force_N[i], ref.ft[i], 1e-5 * P) << trial << " " << i;
+    }
+  }
+  gsl_rng_free(rng);
 }
