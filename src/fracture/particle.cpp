@@ -6,12 +6,6 @@
 
 namespace rc {
 
-int Particle::intactBondCount() const {
-  int count = 0;
-  for (char intact : bond_intact) count += intact ? 1 : 0;
-  return count;
-}
-
 Particle makeParticle(ClusterGeometry geometry, const CrackParams &params, gsl_rng *rng) {
   Particle particle;
   const std::size_t bonds = geometry.bonds.size();

@@ -15,8 +15,6 @@ struct Particle {
   std::vector<double> crack_half_length_m;
   /// Per bond: 1 while intact, 0 once broken.
   std::vector<char> bond_intact;
-
-  int intactBondCount() const;
 };
 
 /// A particle with a virtual crack drawn for every bond: present with the

@@ -156,7 +156,6 @@ UnitLoadState CrushTest::settleAndEvaluate() {
   }
   const std::vector<FragmentBondForces> bond_forces =
       bond_loads_.solve(world_, contacts, unit, 0.0);
-  result_.factorizations = bond_loads_.factorizationCount();
   for (const FragmentBondForces &fragment : bond_forces) energy_J += fragment.energy_J;
   for (const CrackEvaluation &crack : evaluateCracks(world_, bond_forces, def_.crack)) {
     if (crack.mts.equivalent_Pa_sqrt_m <= 0.0) continue;

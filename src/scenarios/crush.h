@@ -91,7 +91,6 @@ struct CrushResult {
   std::string stop_reason;
   int settle_steps = 0;
   int unconverged_settles = 0;
-  int factorizations = 0;
   double max_equilibrium_residual = 0.0; ///< of the min-energy solves (relative)
   std::vector<CurvePoint> curve;
   std::vector<CrackFailure> failures;

@@ -177,7 +177,8 @@ void runCrush(const RunContext &context) {
                   "largest_fragment_cells",
                   "stop_reason",
                   "settle_steps",
-                  "unconverged_settles"});
+                  "unconverged_settles",
+                  "max_equilibrium_residual"});
   CsvTable failures({"particle", "failure", "load_N_per_m", "bond", "K_I_Pa_sqrt_m",
                      "K_II_Pa_sqrt_m", "theta0_deg", "K_e_Pa_sqrt_m", "half_length_m", "closed",
                      "pattern", "pieces"});
@@ -203,7 +204,8 @@ void runCrush(const RunContext &context) {
         .add(r.largest_fragment_cells)
         .add(r.stop_reason)
         .add(r.settle_steps)
-        .add(r.unconverged_settles);
+        .add(r.unconverged_settles)
+        .add(r.max_equilibrium_residual);
     for (std::size_t f = 0; f < r.failures.size(); ++f) {
       const CrackFailure &x = r.failures[f];
       failures.row()

@@ -111,7 +111,6 @@ void OedometerTest::build() {
   for (const GradedParticle &p : drawn) {
     solid += cells_of[p.shape] * unit_cell_area * p.diameter_m * p.diameter_m;
     d_min = std::min(d_min, p.diameter_m);
-    result_.drawn_diameters_m.push_back(p.diameter_m);
   }
   result_.solid_area_m2 = solid;
   min_cell_radius_m_ = cellRadiusForDiameter_m(d_min);

@@ -103,7 +103,6 @@ struct OedometerResult {
   double time_settling_s = 0.0, time_contacts_s = 0.0, time_bonds_s = 0.0, time_cracks_s = 0.0;
   std::vector<CreepRow> creep;
   std::vector<FailureRow> failures;
-  std::vector<double> drawn_diameters_m;
   std::vector<SizedPiece> pieces_prepared; ///< fragments (D_eq, area) after preparation
   std::vector<SizedPiece> pieces_final;    ///< at the end
 };

@@ -254,7 +254,6 @@ void World::step() {
   contacts_.clear();
   world_->Step(float(def_.time_step_s * s.box2d_time_per_second), def_.velocity_iterations,
                def_.position_iterations);
-  ++steps_;
 }
 
 std::vector<int> World::aliveFragments() const {
@@ -305,12 +304,6 @@ double World::maxStepMotionRatio(double reference_length_m) const {
 
 Vec2 World::boundaryPosition_m(int boundary) const {
   return def_.scale.toMetres(boundaries_.at(boundary)->GetPosition());
-}
-
-double World::boundaryVelocityY_m_per_s(int boundary) const {
-  const Scale &s = def_.scale;
-  return s.toMetres(double(boundaries_.at(boundary)->GetLinearVelocity().y)) *
-         s.box2d_time_per_second;
 }
 
 Vec2 boundaryContactForce_N(const std::vector<ContactPoint> &contacts, int boundary) {

@@ -116,8 +116,6 @@ public:
   /// Largest displacement of any fragment in the last step over the given length.
   double maxStepMotionRatio(double reference_length_m) const;
   Vec2 boundaryPosition_m(int boundary) const;
-  double boundaryVelocityY_m_per_s(int boundary) const;
-  double stepCount() const { return double(steps_); }
   const WorldDef &def() const { return def_; }
 
 private:
@@ -133,7 +131,6 @@ private:
   std::vector<double> boundary_force_N_;
   b2Body *anchor_ = nullptr; ///< static body the force-controlled boundaries slide on
   std::vector<ContactPoint> contacts_;
-  long steps_ = 0;
 };
 
 /// Net force that fragments exert on a boundary through the given contacts, N per m.
