@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 
 namespace rc {
 
@@ -35,6 +36,31 @@ struct ScaledQp {
   Eigen::VectorXd rhs;      ///< b
   double softness = 1e-9;   ///< eps
 };
+
+// The quasi-definite system [D_FF + diag(extra_F), J_F^T; J_F, -eps I] over the
+// variables with index[i] >= 0 (their position), which LDL^T factors stably.
+SparseMatrix quasiDefinite(const ScaledQp &qp, const std::vector<int> &index, int count,
+                           const Eigen::VectorXd *extra_diagonal) {
+  const int rows = int(qp.rhs.size());
+  std::vector<Triplet> kkt;
+  for (int k = 0; k < qp.energy.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(qp.energy, k); it; ++it)
+      if (index[it.row()] >= 0 && index[it.col()] >= 0)
+        kkt.emplace_back(index[it.row()], index[it.col()], it.value());
+  if (extra_diagonal)
+    for (int i = 0; i < int(index.size()); ++i)
+      if (index[i] >= 0) kkt.emplace_back(index[i], index[i], (*extra_diagonal)[i]);
+  for (int k = 0; k < qp.equilibrium.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(qp.equilibrium, k); it; ++it)
+      if (index[it.col()] >= 0) {
+        kkt.emplace_back(count + int(it.row()), index[it.col()], it.value());
+        kkt.emplace_back(index[it.col()], count + int(it.row()), it.value());
+      }
+  for (int r = 0; r < rows; ++r) kkt.emplace_back(count + r, count + r, -qp.softness);
+  SparseMatrix system(count + rows, count + rows);
+  system.setFromTriplets(kkt.begin(), kkt.end());
+  return system;
+}
 
 } // namespace
 
@@ -197,20 +223,10 @@ MinEnergyResult solveMinEnergy(const EnergyProblem &problem, const MinEnergySett
   auto solveStep = [&](const Eigen::VectorXd &rhs_x, const Eigen::VectorXd &rhs_y,
                        Eigen::SimplicialLDLT<SparseMatrix> &solver, bool factor) {
     if (factor) {
-      std::vector<Triplet> kkt;
-      for (int k = 0; k < qp.energy.outerSize(); ++k)
-        for (SparseMatrix::InnerIterator it(qp.energy, k); it; ++it)
-          kkt.emplace_back(int(it.row()), int(it.col()), it.value());
-      for (int i = 0; i < n; ++i) kkt.emplace_back(i, i, z[i] / x[i]);
-      for (int k = 0; k < qp.equilibrium.outerSize(); ++k)
-        for (SparseMatrix::InnerIterator it(qp.equilibrium, k); it; ++it) {
-          kkt.emplace_back(n + int(it.row()), int(it.col()), it.value());
-          kkt.emplace_back(int(it.col()), n + int(it.row()), it.value());
-        }
-      for (int r = 0; r < rows; ++r) kkt.emplace_back(n + r, n + r, -qp.softness);
-      SparseMatrix system(n + rows, n + rows);
-      system.setFromTriplets(kkt.begin(), kkt.end());
-      solver.compute(system);
+      std::vector<int> all(n);
+      std::iota(all.begin(), all.end(), 0);
+      const Eigen::VectorXd barrier = z.cwiseQuotient(x);
+      solver.compute(quasiDefinite(qp, all, n, &barrier));
     }
     Eigen::VectorXd rhs(n + rows);
     rhs << rhs_x, rhs_y;
@@ -266,20 +282,7 @@ MinEnergyResult solveMinEnergy(const EnergyProblem &problem, const MinEnergySett
         free_vars.push_back(i);
       }
     const int nf = int(free_vars.size());
-    std::vector<Triplet> kkt;
-    for (int k = 0; k < qp.energy.outerSize(); ++k)
-      for (SparseMatrix::InnerIterator it(qp.energy, k); it; ++it)
-        if (free_index[it.row()] >= 0 && free_index[it.col()] >= 0)
-          kkt.emplace_back(free_index[it.row()], free_index[it.col()], it.value());
-    for (int k = 0; k < qp.equilibrium.outerSize(); ++k)
-      for (SparseMatrix::InnerIterator it(qp.equilibrium, k); it; ++it)
-        if (free_index[it.col()] >= 0) {
-          kkt.emplace_back(nf + int(it.row()), free_index[it.col()], it.value());
-          kkt.emplace_back(free_index[it.col()], nf + int(it.row()), it.value());
-        }
-    for (int r = 0; r < rows; ++r) kkt.emplace_back(nf + r, nf + r, -qp.softness);
-    SparseMatrix system(nf + rows, nf + rows);
-    system.setFromTriplets(kkt.begin(), kkt.end());
+    const SparseMatrix system = quasiDefinite(qp, free_index, nf, nullptr);
     Eigen::SimplicialLDLT<SparseMatrix> polish(system);
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf + rows);
     rhs.tail(rows) = qp.rhs;
