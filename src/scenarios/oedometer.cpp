@@ -70,10 +70,7 @@ private:
   double gap_m() const {
     return world_->boundaryPosition_m(top_).y() - top_half_thickness_m_ - bottom_surface_y_m_;
   }
-  void snapshot(const std::string &vtk_dir, const std::string &name) const {
-    if (!vtk_dir.empty())
-      writeFragmentsVtp(*world_, (std::filesystem::path(vtk_dir) / (name + ".vtp")).string());
-  }
+  void snapshot(const std::string &vtk_dir, const std::string &name) const;
 
   const OedometerDef &def_;
   Rng rng_;
@@ -89,6 +86,8 @@ private:
   std::vector<double>
       drawn_half_length_m_; ///< per particle, per bond, as drawn (flattened offsets)
   std::vector<int> bond_offset_;
+  std::vector<ContactPoint> last_contacts_;  ///< of the last evaluation (bond-load model)
+  std::vector<CrackEvaluation> last_cracks_; ///< of the last evaluation
   int bonds_broken_ = 0;
 };
 
@@ -231,6 +230,8 @@ std::vector<CrackEvaluation> OedometerTest::evaluate() {
   start = Clock::now();
   std::vector<CrackEvaluation> cracks = evaluateCracks(*world_, forces, def_.crack);
   result_.time_cracks_s += secondsSince(start);
+  last_contacts_ = std::move(contacts);
+  last_cracks_ = cracks;
   return cracks;
 }
 
@@ -280,6 +281,36 @@ void OedometerTest::record(const char *kind, long steps, const std::vector<Crack
     row.critical_cracks += c.state == CrackState::critical;
   }
   result_.creep.push_back(row);
+}
+
+// Fragments, and once loaded, bonds (K_e / K_c, state) and contact force chains.
+void OedometerTest::snapshot(const std::string &vtk_dir, const std::string &name) const {
+  if (vtk_dir.empty()) return;
+  const std::filesystem::path dir(vtk_dir);
+  writeFragmentsVtp(*world_, (dir / (name + ".vtp")).string());
+  if (last_cracks_.empty() && last_contacts_.empty()) return;
+  std::vector<VtkLine> bonds;
+  for (const CrackEvaluation &c : last_cracks_) {
+    const Pose pose = world_->fragmentPose(c.fragment);
+    const ClusterGeometry &g = world_->particle(c.particle).geometry;
+    const BondGeometry &b = g.bonds[c.bond];
+    bonds.push_back({pose.toWorld(g.cell_centres_m[b.cell_a]),
+                     pose.toWorld(g.cell_centres_m[b.cell_b]),
+                     {c.mts.equivalent_Pa_sqrt_m / def_.crack.toughness_Pa_sqrt_m,
+                      double(int(c.state)), c.normal_stress_Pa, double(c.particle)}});
+  }
+  writeLinesVtp(bonds, {"Ke_over_Kc", "state", "sigma_n_Pa", "particle_id"},
+                (dir / (name + "_bonds.vtp")).string());
+  std::vector<VtkLine> chains;
+  auto centreOf = [&](const BodyRef &ref, const Vec2 &point) {
+    return ref.fragment >= 0 ? world_->fragmentCentre_m(ref.fragment) : point;
+  };
+  for (const ContactPoint &c : last_contacts_)
+    chains.push_back({centreOf(c.a, c.point_m),
+                      centreOf(c.b, c.point_m),
+                      {c.normal_force_N, c.tangent_force_N}});
+  writeLinesVtp(chains, {"normal_force_N_per_m", "tangent_force_N_per_m"},
+                (dir / (name + "_contacts.vtp")).string());
 }
 
 long OedometerTest::prepare() {
