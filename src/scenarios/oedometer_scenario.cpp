@@ -123,6 +123,7 @@ void runOedometerScenario(const RunContext &context) {
   const bool terminal = isatty(fileno(stderr));
   const auto start = std::chrono::steady_clock::now();
   double last_print = -1e9;
+  double first_log_t = INFINITY, first_wall = 0.0;
   auto progress = [&](const OedometerResult &r) {
     if (context.quiet || r.creep.empty()) return;
     const double wall =
@@ -132,11 +133,23 @@ void runOedometerScenario(const RunContext &context) {
     const CreepRow &row = r.creep.back();
     const double log_t = row.time_s > 0.0 ? std::log10(row.time_s) : -INFINITY;
     const double log_end = std::log10(def.end_time_s);
+    // Rough remaining time: wall time per decade of creep time so far, times
+    // the decades left (events crowd towards some decades, so only a guide).
+    std::string remaining = "?";
+    if (row.time_s > 0.0) {
+      if (first_log_t > log_end) {
+        first_log_t = log_t;
+        first_wall = wall;
+      } else if (log_t > first_log_t) {
+        remaining = fmt::format("{:.0f} s",
+                                (wall - first_wall) * (log_end - log_t) / (log_t - first_log_t));
+      }
+    }
     std::fprintf(stderr,
                  "%srockcreep: log10 t/s %6.2f of %.1f  events %zu  bonds broken %d  fragments %d  "
-                 "clusters broken %d  strain %.4f  wall %.0f s%s",
+                 "clusters broken %d  strain %.4f  wall %.0f s  remaining ~%s%s",
                  terminal ? "\r" : "", log_t, log_end, r.failures.size(), row.bonds_broken,
-                 row.fragments, row.clusters_broken, row.axial_strain, wall,
+                 row.fragments, row.clusters_broken, row.axial_strain, wall, remaining.c_str(),
                  terminal ? "   " : "\n");
   };
   const OedometerResult result = runOedometer(def, context.seed, vtk_dir, progress);
