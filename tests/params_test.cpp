@@ -104,3 +104,16 @@ TEST(Params, ShippedScenariosResolve) {
     EXPECT_NO_THROW(resolveScenario(entry.path().string(), {}, "/tmp/unused")) << entry.path();
   }
 }
+
+TEST(Params, OedometerTextCrackSetIsOneSetAway) {
+  // Table 1 by default; the paper's text values (K_c 1.0, K_0 0.3 K_c) with one
+  // override, and the resolved parameters (the manifest) say so.
+  const std::string file = std::string(ROCKCREEP_SOURCE_DIR) + "/scenarios/oedometer_creep.toml";
+  const RunContext table = resolveScenario(file, {}, "/tmp/unused");
+  EXPECT_DOUBLE_EQ(table.params.number("crack.toughness_Pa_sqrt_m"), 0.5e6);
+  EXPECT_DOUBLE_EQ(table.params.number("crack.threshold_Pa_sqrt_m"), 0.15e6);
+  const RunContext text = resolveScenario(file, {"crack.parameter_set=text"}, "/tmp/unused");
+  EXPECT_DOUBLE_EQ(text.params.number("crack.toughness_Pa_sqrt_m"), 1.0e6);
+  EXPECT_DOUBLE_EQ(text.params.number("crack.threshold_Pa_sqrt_m"), 0.3e6);
+  EXPECT_DOUBLE_EQ(text.params.toJson()["crack.toughness_Pa_sqrt_m"].get<double>(), 1.0e6);
+}

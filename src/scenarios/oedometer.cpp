@@ -71,6 +71,13 @@ private:
     return world_->boundaryPosition_m(top_).y() - top_half_thickness_m_ - bottom_surface_y_m_;
   }
   void snapshot(const std::string &vtk_dir, const std::string &name) const;
+  /// Every def_.vtk_every_events failures (0: never).
+  void periodicSnapshot(const std::string &vtk_dir) {
+    const int events = int(result_.failures.size());
+    if (def_.vtk_every_events <= 0 || events < next_snapshot_events_) return;
+    snapshot(vtk_dir, fmt::format("event_{:06d}", events));
+    next_snapshot_events_ = events + def_.vtk_every_events;
+  }
 
   const OedometerDef &def_;
   Rng rng_;
@@ -86,6 +93,8 @@ private:
   std::vector<double>
       drawn_half_length_m_; ///< per particle, per bond, as drawn (flattened offsets)
   std::vector<int> bond_offset_;
+  int next_snapshot_events_ = 0;
+  std::map<int, int> patterns_seen_;         ///< per particle: bit 1 chip, bit 2 split
   std::vector<ContactPoint> last_contacts_;  ///< of the last evaluation (bond-load model)
   std::vector<CrackEvaluation> last_cracks_; ///< of the last evaluation
   int bonds_broken_ = 0;
@@ -252,7 +261,12 @@ void OedometerTest::fail(const CrackEvaluation &crack, double time_s, const char
   row.bond_point_m =
       cut.parent_pose.toWorld(world_->particle(crack.particle).geometry.bonds[crack.bond].point_m);
   bonds_broken_ += int(cut.split.removed_bonds.size());
-  row.pattern = toString(cut.pattern);
+  // Per particle: a vertex chip or a split, "mixed" once it has had both.
+  int &seen = patterns_seen_[crack.particle];
+  seen |= cut.pattern == BreakagePattern::local ? 1 : 2;
+  row.pattern = seen == 3                               ? "mixed"
+                : cut.pattern == BreakagePattern::local ? "vertex chip"
+                                                        : "split";
   row.pieces = int(cut.split.pieces.size());
   result_.failures.push_back(row);
 }
@@ -363,6 +377,7 @@ OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn 
     const long event_steps = settleEquilibrium();
     current = evaluate();
     record("critical", event_steps, current, time_s);
+    periodicSnapshot(vtk_dir);
     return true;
   };
   while (int(result_.failures.size()) < def_.max_events && failCritical(cracks)) {
@@ -406,6 +421,7 @@ OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn 
     const long event_steps = settleEquilibrium();
     cracks = evaluate();
     record("subcritical", event_steps, cracks, time_s);
+    periodicSnapshot(vtk_dir);
     if (progress) progress(result_);
   }
   result_.end_time_s = time_s;

@@ -45,6 +45,7 @@ struct OedometerDef {
   double end_time_s = 1e10;              ///< creep time to stop at
   double local_breakage_max_fraction = 0.2;
   int max_events = 100000;
+  int vtk_every_events = 0; ///< VTK snapshot every this many failures (0: none between)
   // Numerics.
   double step_ratio = 0.002;                   ///< a dt^2 / r_min at the creep stress
   double damping_per_step = 0.05;              ///< velocity lost per step, at the test stresses

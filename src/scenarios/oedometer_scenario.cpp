@@ -60,6 +60,13 @@ std::vector<ParamSpec> oedometerParams() {
                   "chip (local breakage) if the smallest piece holds at most this share of cells",
                   d.local_breakage_max_fraction, 0.0, 0.5),
       flagParam("output.vtk", "write VTK snapshots (initial, prepared, loaded, final)", true),
+      integerParam("output.vtk_every_events", "also a snapshot every this many failures (0: none)",
+                   0, 0, 1e9),
+      choiceParam(
+          "crack.parameter_set",
+          "table1: K_c, K_0 from crack.* (Table 1: 0.5, 0.15 MPa m^0.5); text: the paper's text, "
+          "K_c = 1.0, K_0 = 0.3 K_c MPa m^0.5 (overrides crack.toughness/threshold)",
+          "table1", {"table1", "text"}),
       numberParam("numerics.step_ratio", "", "a dt^2 / r_min at the creep stress", d.step_ratio,
                   1e-8, 0.1),
       numberParam("numerics.preparation_damping_per_step", "",
@@ -198,10 +205,11 @@ void runOedometerScenario(const RunContext &context) {
   writePsd(result.pieces_final, (out / "psd_final.csv").string());
 
   const CompressibilityIndex index = compressibilityIndex(result);
-  int subcritical = 0, critical = 0, local = 0;
+  int subcritical = 0, critical = 0, local = 0, mixed = 0;
   for (const FailureRow &f : result.failures) {
     (f.kind == "subcritical" ? subcritical : critical)++;
-    local += f.pattern == "local";
+    local += f.pattern == "vertex chip";
+    mixed += f.pattern == "mixed";
   }
   nlohmann::json summary;
   summary["particles"] = result.particles;
@@ -222,8 +230,9 @@ void runOedometerScenario(const RunContext &context) {
   summary["lambda_t_fitted_slope"] = index.fitted_slope;
   summary["failures"] = {{"critical", critical},
                          {"subcritical", subcritical},
-                         {"local", local},
-                         {"global", int(result.failures.size()) - local}};
+                         {"vertex_chip", local},
+                         {"split", int(result.failures.size()) - local - mixed},
+                         {"mixed", mixed}};
   summary["clusters_broken"] = result.creep.empty() ? 0 : result.creep.back().clusters_broken;
   summary["clusters_broken_instantaneous"] = [&] {
     int broken = 0;
@@ -274,6 +283,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   d.bond_load = bondLoadFrom(p);
   d.fragment_compliance = p.flag("contact.fragment_compliance");
   d.crack = crackParamsFrom(p);
+  d.vtk_every_events = int(p.integer("output.vtk_every_events"));
   d.stress_Pa = p.number("test.stress_Pa");
   d.end_time_s = p.number("test.end_time_s");
   d.max_events = int(p.integer("test.max_events"));
@@ -314,11 +324,19 @@ CompressibilityIndex compressibilityIndex(const OedometerResult &result) {
   return index;
 }
 
+// crack.parameter_set = "text": the paper's text (Sect. 5.2) for limestone,
+// K_c = 1.0 MPa m^0.5 and K_0 = 0.3 K_c (Atkinson and Meredith), instead of Table 1.
+void deriveOedometerParams(ParamSet &params) {
+  if (params.text("crack.parameter_set") != "text") return;
+  params.set("crack.toughness_Pa_sqrt_m", 1.0e6, "crack.parameter_set");
+  params.set("crack.threshold_Pa_sqrt_m", 0.3e6, "crack.parameter_set");
+}
+
 ScenarioKind oedometerScenarioKind() {
   return {"oedometer_creep",
           "confined specimen under constant vertical stress; event-driven creep of virtual cracks "
           "(paper Sect. 5)",
-          oedometerParams, runOedometerScenario};
+          oedometerParams, runOedometerScenario, deriveOedometerParams};
 }
 
 } // namespace rc

@@ -44,6 +44,7 @@ RunContext resolveScenario(const std::string &file, const std::vector<std::strin
   RunContext context{ParamSet(std::move(specs)), 1, file, out_dir, false};
   context.params.loadFile(file, kind_name);
   for (const std::string &assignment : overrides) context.params.applyOverride(assignment);
+  if (kind->derive) kind->derive(context.params);
   context.seed = std::uint64_t(context.params.integer("seed"));
   return context;
 }

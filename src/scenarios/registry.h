@@ -24,6 +24,9 @@ struct ScenarioKind {
   std::string summary;
   std::function<std::vector<ParamSpec>()> params; ///< declared keys with defaults
   std::function<void(const RunContext &)> run;    ///< writes the run directory
+  /// Optional: derives parameters from others once all are read (presets), so
+  /// that the manifest records the values the run uses.
+  std::function<void(ParamSet &)> derive = nullptr;
 };
 
 const std::vector<ScenarioKind> &scenarioKinds();
