@@ -60,7 +60,7 @@ struct MinEnergySettings {
   /// residual is about this times the contact displacements. Much smaller values
   /// make the multipliers of bodies that cannot be balanced (a rattler on one
   /// point) so large that the solve stalls; 1e-6 and 1e-7 give the same forces
-  /// to 0.2 % on a 541-cluster specimen, 1e-5 does not.
+  /// to 0.2 % on a 154-cluster specimen, 1e-5 does not.
   double equilibrium_softness = 1e-7;
   double tolerance = 1e-10; ///< on the scaled KKT residuals and complementarity
   int max_iterations = 100; ///< interior-point steps; 20-40 is typical
