@@ -147,3 +147,30 @@ TEST(BondLoads, MinEnergyDoesNotDependOnBox2dForcesAndScalesWithStress) {
   EXPECT_NEAR(ratio, 2.0, 0.2);
   EXPECT_NEAR(probes[4].p99_tension_Pa / probes[1].p99_tension_Pa, 2.0, 0.2);
 }
+
+TEST(Oedometer, SavedSpecimenStartsAnotherStressLevel) {
+  // A specimen prepared and saved once, then loaded for a second run at another
+  // stress: same particles and solid, the same height after re-settling
+  // (relative 1e-3: Box2D's warm start is not saved), and no deposition steps.
+  const auto path = (std::filesystem::temp_directory_path() / "rc_specimen.json").string();
+  OedometerDef first = tinySpecimen({"test.max_events=1"});
+  first.specimen_out = path;
+  const OedometerResult a = runOedometer(first, 3);
+  OedometerDef second = tinySpecimen({"test.max_events=1", "test.stress_Pa=1.5e6"});
+  second.specimen_in = path;
+  const OedometerResult b = runOedometer(second, 99); // the seed no longer matters
+  EXPECT_EQ(a.particles, b.particles);
+  EXPECT_EQ(a.cells, b.cells);
+  EXPECT_DOUBLE_EQ(a.solid_area_m2, b.solid_area_m2);
+  EXPECT_NEAR(b.initial_height_m, a.initial_height_m, 1e-3 * a.initial_height_m);
+  // A wrong width is refused with the file and key named.
+  OedometerDef wrong = tinySpecimen({"test.max_events=1", "sample.width_m=0.04"});
+  wrong.specimen_in = path;
+  try {
+    runOedometer(wrong, 1);
+    FAIL() << "no error";
+  } catch (const ScenarioError &e) {
+    EXPECT_NE(std::string(e.what()).find("sample.specimen_in"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("width"), std::string::npos) << e.what();
+  }
+}

@@ -4,7 +4,9 @@
 #include "creep/creep_clock.h"
 #include "fracture/breakage.h"
 #include "fracture/particle.h"
+#include "record/files.h"
 #include "record/vtk.h"
+#include "scenarios/params.h"
 #include "units/random.h"
 
 #include <fmt/format.h>
@@ -13,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <numbers>
 
@@ -59,7 +62,14 @@ public:
                                    const std::vector<BondLoadModel> &models, bool cold_start);
 
 private:
+  struct PlacedParticle {
+    Particle particle;
+    Pose pose;
+  };
   void build();
+  std::vector<PlacedParticle> drawSpecimen(double &top_platen_y_m);
+  std::vector<PlacedParticle> readSpecimen(double &top_platen_y_m) const;
+  void writeSpecimen(const std::string &path) const;
   long prepare();
   long loadTo(double stress_Pa);
   long settleEquilibrium();
@@ -101,24 +111,17 @@ private:
 };
 
 void OedometerTest::build() {
-  // Particles that fill (1 - n) W H by the grading, largest placed first.
-  std::map<std::string, int> cells_of;
-  for (const std::string &shape : def_.shapes)
-    cells_of[shape] = makeCluster(shape, 1.0, def_.cell_shape).cellCount();
-  const double unit_cell_area =
-      makeCluster("hex61", 1.0, def_.cell_shape).cellArea_m2(); // for D = 1 m
-  const double target_solid_m2 = (1.0 - def_.target_porosity) * def_.width_m * def_.height_m;
-  std::vector<GradedParticle> drawn = drawGradedParticles(
-      def_.grading, target_solid_m2, def_.shapes,
-      [&](const std::string &shape, double d) { return cells_of[shape] * unit_cell_area * d * d; },
-      rng_.get());
-  std::stable_sort(drawn.begin(), drawn.end(),
-                   [](const auto &a, const auto &b) { return a.diameter_m > b.diameter_m; });
+  std::vector<PlacedParticle> particles;
+  double top_platen_y_m = 0.0;
+  if (def_.specimen_in.empty())
+    particles = drawSpecimen(top_platen_y_m);
+  else
+    particles = readSpecimen(top_platen_y_m);
 
   double solid = 0.0, d_min = 1e300;
-  for (const GradedParticle &p : drawn) {
-    solid += cells_of[p.shape] * unit_cell_area * p.diameter_m * p.diameter_m;
-    d_min = std::min(d_min, p.diameter_m);
+  for (const PlacedParticle &p : particles) {
+    solid += p.particle.geometry.cellArea_m2() * p.particle.geometry.cellCount();
+    d_min = std::min(d_min, p.particle.geometry.diameter_m);
   }
   result_.solid_area_m2 = solid;
   min_cell_radius_m_ = cellRadiusForDiameter_m(d_min);
@@ -144,6 +147,50 @@ void OedometerTest::build() {
   world_def.velocity_iterations = def_.velocity_iterations;
   world_def.position_iterations = def_.position_iterations;
   world_ = std::make_unique<World>(world_def);
+  for (PlacedParticle &p : particles) {
+    bond_offset_.push_back(int(drawn_half_length_m_.size()));
+    drawn_half_length_m_.insert(drawn_half_length_m_.end(), p.particle.crack_half_length_m.begin(),
+                                p.particle.crack_half_length_m.end());
+    result_.cells += p.particle.geometry.cellCount();
+    world_->addParticle(std::move(p.particle), p.pose);
+  }
+  result_.particles = int(particles.size());
+
+  // Box: fixed smooth walls and bottom platen, servo-controlled top platen.
+  const double W = def_.width_m;
+  const double wall = 0.05, height = top_platen_y_m * 1.5 + 0.1;
+  world_->addBoundary({-wall / 2, height / 2 - 0.05}, {wall / 2, height / 2}, BoundaryMotion::fixed,
+                      def_.wall_friction);
+  world_->addBoundary({W + wall / 2, height / 2 - 0.05}, {wall / 2, height / 2},
+                      BoundaryMotion::fixed, def_.wall_friction);
+  world_->addBoundary({W / 2, -wall / 2}, {W / 2 + wall, wall / 2}, BoundaryMotion::fixed,
+                      def_.wall_friction);
+  bottom_surface_y_m_ = 0.0;
+  top_half_thickness_m_ = 0.01;
+  // Slightly narrower than the box, so the platen never rubs the walls.
+  const double specimen_mass = def_.density_kg_per_m3 * solid;
+  top_ = world_->addBoundary({W / 2, top_platen_y_m + top_half_thickness_m_},
+                             {W / 2 - 2.5e-4, top_half_thickness_m_},
+                             BoundaryMotion::force_controlled, def_.wall_friction, specimen_mass);
+}
+
+std::vector<OedometerTest::PlacedParticle> OedometerTest::drawSpecimen(double &top_platen_y_m) {
+  // Particles that fill (1 - n) W H by the grading, largest placed first.
+  std::map<std::string, int> cells_of;
+  for (const std::string &shape : def_.shapes)
+    cells_of[shape] = makeCluster(shape, 1.0, def_.cell_shape).cellCount();
+  const double unit_cell_area =
+      makeCluster("hex61", 1.0, def_.cell_shape).cellArea_m2(); // for D = 1 m
+  const double target_solid_m2 = (1.0 - def_.target_porosity) * def_.width_m * def_.height_m;
+  std::vector<GradedParticle> drawn = drawGradedParticles(
+      def_.grading, target_solid_m2, def_.shapes,
+      [&](const std::string &shape, double d) { return cells_of[shape] * unit_cell_area * d * d; },
+      rng_.get());
+  std::stable_sort(drawn.begin(), drawn.end(),
+                   [](const auto &a, const auto &b) { return a.diameter_m > b.diameter_m; });
+  double solid = 0.0;
+  for (const GradedParticle &p : drawn)
+    solid += cells_of[p.shape] * unit_cell_area * p.diameter_m * p.diameter_m;
 
   // Random sequential placement of bounding circles in a tall, loose region.
   const double W = def_.width_m;
@@ -153,9 +200,10 @@ void OedometerTest::build() {
     double radius;
   };
   std::vector<Placed> placed;
-  for (std::size_t i = 0; i < drawn.size(); ++i) {
-    Particle particle = makeParticle(
-        makeCluster(drawn[i].shape, drawn[i].diameter_m, def_.cell_shape), def_.crack, rng_.get());
+  std::vector<PlacedParticle> particles;
+  for (const GradedParticle &graded : drawn) {
+    Particle particle = makeParticle(makeCluster(graded.shape, graded.diameter_m, def_.cell_shape),
+                                     def_.crack, rng_.get());
     Vec2 centroid;
     const double radius = boundingRadius_m(particle.geometry, centroid);
     const double angle = 2.0 * std::numbers::pi * rng_.uniform();
@@ -176,29 +224,10 @@ void OedometerTest::build() {
     // Pose: the cell centroid goes to the chosen centre.
     Pose pose{Vec2::Zero(), angle};
     pose.position_m = centre - pose.rotateToWorld(centroid);
-    bond_offset_.push_back(int(drawn_half_length_m_.size()));
-    drawn_half_length_m_.insert(drawn_half_length_m_.end(), particle.crack_half_length_m.begin(),
-                                particle.crack_half_length_m.end());
-    result_.cells += particle.geometry.cellCount();
-    world_->addParticle(std::move(particle), pose);
+    particles.push_back({std::move(particle), pose});
   }
-  result_.particles = int(drawn.size());
-
-  // Box: fixed smooth walls and bottom platen, servo-controlled top platen.
-  const double wall = 0.05, height = region_height * 1.5 + 0.1;
-  world_->addBoundary({-wall / 2, height / 2 - 0.05}, {wall / 2, height / 2}, BoundaryMotion::fixed,
-                      def_.wall_friction);
-  world_->addBoundary({W + wall / 2, height / 2 - 0.05}, {wall / 2, height / 2},
-                      BoundaryMotion::fixed, def_.wall_friction);
-  world_->addBoundary({W / 2, -wall / 2}, {W / 2 + wall, wall / 2}, BoundaryMotion::fixed,
-                      def_.wall_friction);
-  bottom_surface_y_m_ = 0.0;
-  top_half_thickness_m_ = 0.01;
-  // Slightly narrower than the box, so the platen never rubs the walls.
-  const double specimen_mass = def_.density_kg_per_m3 * solid;
-  top_ = world_->addBoundary({W / 2, region_height + top_half_thickness_m_ + 1e-3},
-                             {W / 2 - 2.5e-4, top_half_thickness_m_},
-                             BoundaryMotion::force_controlled, def_.wall_friction, specimen_mass);
+  top_platen_y_m = region_height + 1e-3;
+  return particles;
 }
 
 long OedometerTest::settleEquilibrium() {
@@ -332,8 +361,11 @@ long OedometerTest::prepare() {
   // platen's own weight counts in the stress it applies.
   const double weight_N = world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2;
   applied_force_N_ = def_.preparation_stress_Pa * def_.width_m;
-  world_->setBoundaryForce(top_, -(applied_force_N_ - kPreparationGravity * weight_N));
-  long steps = settleEquilibrium();
+  long steps = 0;
+  if (def_.specimen_in.empty()) { // a saved specimen is deposited already
+    world_->setBoundaryForce(top_, -(applied_force_N_ - kPreparationGravity * weight_N));
+    steps += settleEquilibrium();
+  }
   world_->setGravity(Vec2(0.0, -def_.gravity_m_per_s2));
   world_->setTimeStep(world_->def().time_step_s, def_.damping_per_step / world_->def().time_step_s);
   world_->setBoundaryForce(top_, -(applied_force_N_ - weight_N));
@@ -343,8 +375,76 @@ long OedometerTest::prepare() {
   result_.preparation_porosity =
       1.0 - result_.solid_area_m2 / (def_.width_m * result_.initial_height_m);
   result_.pieces_prepared = fragmentPieces(*world_);
+  if (!def_.specimen_out.empty()) writeSpecimen(def_.specimen_out);
   world_->setTimeStep(creep_time_step_s_, def_.damping_per_step / creep_time_step_s_);
   return steps;
+}
+
+// A prepared specimen: every particle's shape, size, pose and cracks, and the
+// platen position, so several stress levels can start from the same one.
+void OedometerTest::writeSpecimen(const std::string &path) const {
+  nlohmann::json particles = nlohmann::json::array();
+  for (int id : world_->aliveFragments()) { // one fragment per particle: no breakage yet
+    const Fragment &f = world_->fragments()[id];
+    const Particle &p = world_->particle(f.particle);
+    const Pose pose = world_->fragmentPose(id);
+    particles.push_back({{"shape", p.geometry.shape_name},
+                         {"diameter_m", p.geometry.diameter_m},
+                         {"position_m", {pose.position_m.x(), pose.position_m.y()}},
+                         {"angle_rad", pose.angle_rad},
+                         {"crack_half_length_m", p.crack_half_length_m}});
+  }
+  writeJson(path, {{"format", "rockcreep-specimen"},
+                   {"version", 1},
+                   {"width_m", def_.width_m},
+                   {"cell_shape", toString(def_.cell_shape)},
+                   {"top_platen_y_m", world_->boundaryPosition_m(top_).y() - top_half_thickness_m_},
+                   {"particles", particles}});
+}
+
+std::vector<OedometerTest::PlacedParticle>
+OedometerTest::readSpecimen(double &top_platen_y_m) const {
+  const std::string &path = def_.specimen_in;
+  auto fail = [&](const std::string &what) {
+    throw ScenarioError(fmt::format("{} (key 'sample.specimen_in'): {}", path, what));
+  };
+  std::ifstream in(path);
+  if (!in) fail("cannot open the specimen file");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception &e) {
+    fail(std::string("not JSON: ") + e.what());
+  }
+  if (j.value("format", "") != "rockcreep-specimen") fail("not a rockcreep specimen (format)");
+  if (std::abs(j.value("width_m", 0.0) - def_.width_m) > 1e-12)
+    fail(fmt::format("specimen width {} m differs from sample.width_m = {} m",
+                     j.value("width_m", 0.0), def_.width_m));
+  if (j.value("cell_shape", "") != toString(def_.cell_shape))
+    fail("cell shape differs from sample.cell_shape");
+  std::vector<PlacedParticle> particles;
+  try {
+    top_platen_y_m = j.at("top_platen_y_m").get<double>();
+    for (const auto &p : j.at("particles")) {
+      ClusterGeometry geometry = makeCluster(p.at("shape").get<std::string>(),
+                                             p.at("diameter_m").get<double>(), def_.cell_shape);
+      Particle particle;
+      particle.crack_half_length_m = p.at("crack_half_length_m").get<std::vector<double>>();
+      if (particle.crack_half_length_m.size() != geometry.bonds.size())
+        fail("a particle's crack list does not match its bonds");
+      particle.bond_intact.assign(geometry.bonds.size(), 1);
+      particle.geometry = std::move(geometry);
+      const auto position = p.at("position_m").get<std::vector<double>>();
+      particles.push_back({std::move(particle), Pose{Vec2(position.at(0), position.at(1)),
+                                                     p.at("angle_rad").get<double>()}});
+    }
+  } catch (const nlohmann::json::exception &e) {
+    fail(std::string("malformed: ") + e.what());
+  } catch (const std::invalid_argument &e) {
+    fail(e.what());
+  }
+  if (particles.empty()) fail("no particles");
+  return particles;
 }
 
 long OedometerTest::loadTo(double stress_Pa) {

@@ -24,9 +24,11 @@ namespace rc {
 
 /// Everything one oedometer run needs. Defaults: the paper's Table 1.
 struct OedometerDef {
-  double width_m = 0.2;  ///< specimen width (and wall spacing)
-  double height_m = 0.2; ///< target specimen height at the target porosity
-  Grading grading;       ///< by mass; default: data/grading_5_40mm.csv
+  double width_m = 0.2;     ///< specimen width (and wall spacing)
+  double height_m = 0.2;    ///< target specimen height at the target porosity
+  Grading grading;          ///< by mass; default: data/grading_5_40mm.csv
+  std::string specimen_in;  ///< a saved prepared specimen to start from (empty: draw and deposit)
+  std::string specimen_out; ///< where to save the prepared specimen (empty: nowhere)
   std::vector<std::string> shapes = {"a", "b", "c", "d"}; ///< equal shares by number
   CellShape cell_shape = CellShape::hexagon;
   double target_porosity = 0.33; ///< sets the solid area: (1 - n) W H

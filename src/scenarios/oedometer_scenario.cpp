@@ -40,6 +40,11 @@ std::vector<ParamSpec> oedometerParams() {
       choiceParam("sample.shapes", "comma-separated cluster shapes, equal shares by number",
                   "a,b,c,d", {}),
       choiceParam("sample.cell_shape", "cell shape", toString(d.cell_shape), {"hexagon", "disk"}),
+      choiceParam(
+          "sample.specimen_in",
+          "a prepared specimen (specimen.json of an earlier run) to start from, relative to the "
+          "scenario file; empty: draw and deposit a new one",
+          "", {}),
       numberParam("sample.porosity", "", "target porosity: sets the solid area (1 - n) W H",
                   d.target_porosity, 0.01, 0.9),
       numberParam("sample.density_kg_per_m3", "kg/m^3", "solid density (specific gravity 2.64)",
@@ -60,6 +65,7 @@ std::vector<ParamSpec> oedometerParams() {
                   "chip (local breakage) if the smallest piece holds at most this share of cells",
                   d.local_breakage_max_fraction, 0.0, 0.5),
       flagParam("output.vtk", "write VTK snapshots (initial, prepared, loaded, final)", true),
+      flagParam("output.save_specimen", "write the prepared specimen as specimen.json", true),
       integerParam("output.vtk_every_events", "also a snapshot every this many failures (0: none)",
                    0, 0, 1e9),
       choiceParam(
@@ -121,8 +127,10 @@ void writePsd(const std::vector<SizedPiece> &pieces, const std::string &path) {
 
 void runOedometerScenario(const RunContext &context) {
   namespace fs = std::filesystem;
-  const OedometerDef def = oedometerDef(context.params, context.scenario_file);
+  OedometerDef def = oedometerDef(context.params, context.scenario_file);
   const fs::path out(context.out_dir);
+  if (context.params.flag("output.save_specimen"))
+    def.specimen_out = (out / "specimen.json").string();
   const std::string vtk_dir = context.params.flag("output.vtk") ? (out / "vtk").string() : "";
   if (!vtk_dir.empty()) fs::create_directories(vtk_dir);
 
@@ -264,6 +272,8 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   d.width_m = p.number("sample.width_m");
   d.height_m = p.number("sample.height_m");
   d.grading = readGradingCsv(resolveScenarioPath(scenario_file, p.text("sample.grading_csv")));
+  if (!p.text("sample.specimen_in").empty())
+    d.specimen_in = resolveScenarioPath(scenario_file, p.text("sample.specimen_in"));
   d.shapes = splitList(p.text("sample.shapes"));
   for (const std::string &shape : d.shapes)
     if (std::find(clusterShapeNames().begin(), clusterShapeNames().end(), shape) ==
