@@ -67,8 +67,8 @@ private:
     Pose pose;
   };
   void build();
-  std::vector<PlacedParticle> drawSpecimen(double &top_platen_y_m);
-  std::vector<PlacedParticle> readSpecimen(double &top_platen_y_m) const;
+  std::vector<PlacedParticle> drawSpecimen(double &region_height_m);
+  std::vector<PlacedParticle> readSpecimen(double &region_height_m) const;
   void writeSpecimen(const std::string &path) const;
   long prepare();
   long loadTo(double stress_Pa);
@@ -112,15 +112,18 @@ private:
 
 void OedometerTest::build() {
   std::vector<PlacedParticle> particles;
-  double top_platen_y_m = 0.0;
+  // region_height_m: top of the region the particles occupy; the platen starts 1 mm above it.
+  double region_height_m = 0.0;
   if (def_.specimen_in.empty())
-    particles = drawSpecimen(top_platen_y_m);
+    particles = drawSpecimen(region_height_m);
   else
-    particles = readSpecimen(top_platen_y_m);
+    particles = readSpecimen(region_height_m);
 
+  const double unit_cell_area = makeCluster("hex61", 1.0, def_.cell_shape).cellArea_m2(); // D = 1 m
   double solid = 0.0, d_min = 1e300;
   for (const PlacedParticle &p : particles) {
-    solid += p.particle.geometry.cellArea_m2() * p.particle.geometry.cellCount();
+    const double d = p.particle.geometry.diameter_m; // the grading's own area formula
+    solid += p.particle.geometry.cellCount() * unit_cell_area * d * d;
     d_min = std::min(d_min, p.particle.geometry.diameter_m);
   }
   result_.solid_area_m2 = solid;
@@ -158,7 +161,7 @@ void OedometerTest::build() {
 
   // Box: fixed smooth walls and bottom platen, servo-controlled top platen.
   const double W = def_.width_m;
-  const double wall = 0.05, height = top_platen_y_m * 1.5 + 0.1;
+  const double wall = 0.05, height = region_height_m * 1.5 + 0.1;
   world_->addBoundary({-wall / 2, height / 2 - 0.05}, {wall / 2, height / 2}, BoundaryMotion::fixed,
                       def_.wall_friction);
   world_->addBoundary({W + wall / 2, height / 2 - 0.05}, {wall / 2, height / 2},
@@ -169,12 +172,12 @@ void OedometerTest::build() {
   top_half_thickness_m_ = 0.01;
   // Slightly narrower than the box, so the platen never rubs the walls.
   const double specimen_mass = def_.density_kg_per_m3 * solid;
-  top_ = world_->addBoundary({W / 2, top_platen_y_m + top_half_thickness_m_},
+  top_ = world_->addBoundary({W / 2, region_height_m + 1e-3 + top_half_thickness_m_},
                              {W / 2 - 2.5e-4, top_half_thickness_m_},
                              BoundaryMotion::force_controlled, def_.wall_friction, specimen_mass);
 }
 
-std::vector<OedometerTest::PlacedParticle> OedometerTest::drawSpecimen(double &top_platen_y_m) {
+std::vector<OedometerTest::PlacedParticle> OedometerTest::drawSpecimen(double &region_height_m) {
   // Particles that fill (1 - n) W H by the grading, largest placed first.
   std::map<std::string, int> cells_of;
   for (const std::string &shape : def_.shapes)
@@ -226,7 +229,7 @@ std::vector<OedometerTest::PlacedParticle> OedometerTest::drawSpecimen(double &t
     pose.position_m = centre - pose.rotateToWorld(centroid);
     particles.push_back({std::move(particle), pose});
   }
-  top_platen_y_m = region_height + 1e-3;
+  region_height_m = region_height;
   return particles;
 }
 
@@ -403,7 +406,7 @@ void OedometerTest::writeSpecimen(const std::string &path) const {
 }
 
 std::vector<OedometerTest::PlacedParticle>
-OedometerTest::readSpecimen(double &top_platen_y_m) const {
+OedometerTest::readSpecimen(double &region_height_m) const {
   const std::string &path = def_.specimen_in;
   auto fail = [&](const std::string &what) {
     throw ScenarioError(fmt::format("{} (key 'sample.specimen_in'): {}", path, what));
@@ -424,7 +427,7 @@ OedometerTest::readSpecimen(double &top_platen_y_m) const {
     fail("cell shape differs from sample.cell_shape");
   std::vector<PlacedParticle> particles;
   try {
-    top_platen_y_m = j.at("top_platen_y_m").get<double>();
+    region_height_m = j.at("top_platen_y_m").get<double>() - 1e-3; // the platen starts 1 mm above
     for (const auto &p : j.at("particles")) {
       ClusterGeometry geometry = makeCluster(p.at("shape").get<std::string>(),
                                              p.at("diameter_m").get<double>(), def_.cell_shape);
