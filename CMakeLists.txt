@@ -43,6 +43,7 @@ add_library(rockcreep_engine STATIC
   src/scenarios/oedometer_scenario.cpp
   src/scenarios/registry.cpp
   src/record/files.cpp
+  src/record/csv_read.cpp
   src/record/vtk.cpp
   src/analysis/weibull.cpp
   src/analysis/psd.cpp

@@ -150,3 +150,29 @@ TEST(Crush, StrengthScalesAsTheInverseSquareRootOfSizeForOneDraw) {
     EXPECT_NEAR(b.first_crack_strength_Pa / a.first_crack_strength_Pa, 0.5, 0.015) << stream;
   }
 }
+
+TEST(AnalyzeCli, RecomputesDerivedFiguresFromRawOutputs) {
+  // `rockcreep analyze` rebuilds weibull.json (crushing) and the lambda_t
+  // figures of summary.json (oedometer) from the CSV files alone: the same
+  // numbers as the run wrote (the CSVs keep 17 significant digits).
+  namespace fs = std::filesystem;
+  const fs::path base = fs::temp_directory_path() / "rockcreep_analyze";
+  fs::remove_all(base);
+  ASSERT_EQ(runCli("run " + scenario("single_particle_size_series.toml") + " --out " +
+                   (base / "crush").string() + " --set test.particles=4 --quiet"),
+            0);
+  const std::string weibull = slurp(base / "crush" / "weibull.json");
+  fs::remove(base / "crush" / "weibull.json");
+  ASSERT_EQ(runCli("analyze " + (base / "crush").string()), 0);
+  EXPECT_EQ(slurp(base / "crush" / "weibull.json"), weibull);
+
+  ASSERT_EQ(runCli("run " + scenario("oedometer_small.toml") + " --out " +
+                   (base / "creep").string() +
+                   " --set sample.width_m=0.035 --set sample.height_m=0.035 --set test.max_events=6"
+                   " --set output.vtk=false --quiet"),
+            0);
+  const std::string summary = slurp(base / "creep" / "summary.json");
+  ASSERT_EQ(runCli("analyze " + (base / "creep").string()), 0);
+  EXPECT_EQ(slurp(base / "creep" / "summary.json"), summary);
+  EXPECT_NE(runCli("analyze " + (base / "missing").string()), 0);
+}

@@ -62,6 +62,10 @@ int main(int argc, char **argv) {
   run->add_flag("--quiet", quiet, "no progress on stderr");
 
   app.add_subcommand("list", "list scenario kinds and shipped scenario files");
+  CLI::App *analyze =
+      app.add_subcommand("analyze", "recompute the derived figures of a finished run");
+  std::string run_dir;
+  analyze->add_option("run_dir", run_dir, "run directory")->required();
 
   try {
     app.parse(argc, argv);
@@ -74,6 +78,11 @@ int main(int argc, char **argv) {
     return 0;
   }
   try {
+    if (app.got_subcommand("analyze")) {
+      rc::analyzeRun(run_dir);
+      std::fprintf(stderr, "rockcreep: analysis updated in %s\n", run_dir.c_str());
+      return 0;
+    }
     if (seed >= 0) overrides.push_back(fmt::format("seed={}", seed));
     rc::RunContext context = rc::resolveScenario(scenario_file, overrides, out_dir);
     context.quiet = quiet;

@@ -1,11 +1,13 @@
 #include "scenarios/crush_scenario.h"
 
 #include "analysis/weibull.h"
+#include "record/csv_read.h"
 #include "record/files.h"
 #include "scenarios/common_params.h"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <exception>
@@ -119,6 +121,69 @@ nlohmann::json groupSummary(const std::vector<CrushResult> &results) {
   return out;
 }
 
+} // namespace
+
+nlohmann::json crushStatistics(const std::vector<CrushResult> &results, bool series) {
+  // Groups by diameter in order of appearance: the fit of the first diameter,
+  // and for a series every diameter and the size-effect regression.
+  std::vector<double> diameters;
+  for (const CrushResult &r : results)
+    if (std::find(diameters.begin(), diameters.end(), r.diameter_m) == diameters.end())
+      diameters.push_back(r.diameter_m);
+  nlohmann::json by_diameter = nlohmann::json::array();
+  for (double d : diameters) {
+    std::vector<CrushResult> group;
+    for (const CrushResult &r : results)
+      if (r.diameter_m == d) group.push_back(r);
+    nlohmann::json summary = groupSummary(group);
+    summary["diameter_m"] = d;
+    by_diameter.push_back(summary);
+  }
+  nlohmann::json weibull = by_diameter.empty() ? nlohmann::json::object() : by_diameter.front();
+  if (!series) return weibull;
+  weibull["by_diameter"] = by_diameter;
+  std::vector<double> d, s;
+  for (const CrushResult &r : results)
+    if (r.peak_strength_Pa > 0.0) {
+      d.push_back(r.diameter_m);
+      s.push_back(r.peak_strength_Pa);
+    }
+  try {
+    const SizeEffectFit fit = fitSizeEffect(d, s);
+    weibull["size_effect"] = {
+        {"slope", fit.log_fit.slope},       {"intercept", fit.log_fit.intercept},
+        {"r2", fit.log_fit.r_squared},      {"implied_m_3d", fit.implied_m_3d},
+        {"implied_m_2d", fit.implied_m_2d}, {"self_similar_slope", -0.5}};
+  } catch (const std::invalid_argument &error) {
+    weibull["size_effect"] = {{"error", error.what()}};
+  }
+  return weibull;
+}
+
+namespace {
+
+// Recomputes weibull.json from crush_results.csv.
+void analyzeCrush(const std::string &run_dir, const nlohmann::json &manifest) {
+  namespace fs = std::filesystem;
+  const CsvData table = readCsv((fs::path(run_dir) / "crush_results.csv").string());
+  const int diameter = table.column("diameter_m"), first = table.column("first_crack_strength_Pa"),
+            pattern = table.column("first_failure_pattern"),
+            mode = table.column("first_failure_mode"), peak = table.column("strength_Pa");
+  std::vector<CrushResult> results;
+  for (const auto &row : table.rows) {
+    CrushResult r;
+    r.diameter_m = std::stod(row[diameter]);
+    r.first_crack_strength_Pa = std::stod(row[first]);
+    r.first_failure_pattern = row[pattern];
+    r.first_failure_mode = row[mode];
+    r.cracked = !r.first_failure_pattern.empty();
+    r.peak_strength_Pa = std::stod(row[peak]);
+    results.push_back(r);
+  }
+  const bool series = !manifest.at("parameters").at("test.size_series_m").empty();
+  writeJson((fs::path(run_dir) / "weibull.json").string(), crushStatistics(results, series));
+}
+
 void writeCurve(const CrushResult &result, const std::string &path) {
   CsvTable table({"displacement_m", "force_N_per_m", "gap_m", "event"});
   for (const CurvePoint &p : result.curve)
@@ -143,16 +208,12 @@ void runCrush(const RunContext &context) {
   if (params.flag("output.curves")) fs::create_directories(out / "curves");
 
   std::vector<CrushResult> all;
-  nlohmann::json by_diameter = nlohmann::json::array();
   for (std::size_t k = 0; k < diameters.size(); ++k) {
     def.diameter_m = diameters[k];
     // Streams are numbered across the series, so each particle has its own draw.
     const std::uint64_t first_stream = std::uint64_t(k) * std::uint64_t(count);
     std::vector<CrushResult> group =
         runCrushBatch(def, context.seed, count, first_stream, threads, vtk_dir);
-    nlohmann::json summary = groupSummary(group);
-    summary["diameter_m"] = diameters[k];
-    by_diameter.push_back(summary);
     all.insert(all.end(), group.begin(), group.end());
     if (!context.quiet)
       std::fprintf(stderr, "rockcreep: D = %.4g m: %d particles crushed\n", diameters[k], count);
@@ -228,27 +289,7 @@ void runCrush(const RunContext &context) {
   table.write((out / "crush_results.csv").string());
   failures.write((out / "failures.csv").string());
 
-  // weibull.json: the fit of the (first) diameter, and every diameter of a series.
-  nlohmann::json weibull = by_diameter.front();
-  if (series) {
-    weibull["by_diameter"] = by_diameter;
-    std::vector<double> d, s;
-    for (const CrushResult &r : all)
-      if (r.peak_strength_Pa > 0.0) {
-        d.push_back(r.diameter_m);
-        s.push_back(r.peak_strength_Pa);
-      }
-    try {
-      const SizeEffectFit fit = fitSizeEffect(d, s);
-      weibull["size_effect"] = {
-          {"slope", fit.log_fit.slope},       {"intercept", fit.log_fit.intercept},
-          {"r2", fit.log_fit.r_squared},      {"implied_m_3d", fit.implied_m_3d},
-          {"implied_m_2d", fit.implied_m_2d}, {"self_similar_slope", -0.5}};
-    } catch (const std::invalid_argument &error) {
-      weibull["size_effect"] = {{"error", error.what()}};
-    }
-  }
-  writeJson((out / "weibull.json").string(), weibull);
+  writeJson((out / "weibull.json").string(), crushStatistics(all, series));
 }
 
 } // namespace
@@ -317,7 +358,10 @@ std::vector<CrushResult> runCrushBatch(const CrushTestDef &def, std::uint64_t se
 ScenarioKind crushScenarioKind() {
   return {"single_particle_crush",
           "one cluster crushed between platens; Weibull statistics and size effect (paper Sect. 4)",
-          crushParams, runCrush};
+          crushParams,
+          runCrush,
+          nullptr,
+          analyzeCrush};
 }
 
 } // namespace rc

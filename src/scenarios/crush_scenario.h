@@ -9,6 +9,10 @@ namespace rc {
 
 ScenarioKind crushScenarioKind();
 
+/// weibull.json of a set of crushed particles (see the README): the fits of the
+/// first diameter and, for a series, of every diameter and the size effect.
+nlohmann::json crushStatistics(const std::vector<CrushResult> &results, bool series);
+
 /// The test definition that resolved parameters describe.
 CrushTestDef crushTestDef(const ParamSet &params);
 

@@ -1,6 +1,7 @@
 #include "scenarios/oedometer_scenario.h"
 
 #include "analysis/weibull.h"
+#include "record/csv_read.h"
 #include "record/files.h"
 #include "scenarios/common_params.h"
 
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <unistd.h>
 
@@ -334,6 +336,38 @@ CompressibilityIndex compressibilityIndex(const OedometerResult &result) {
   return index;
 }
 
+// Recomputes the lambda_t figures of summary.json from creep.csv.
+void analyzeOedometer(const std::string &run_dir, const nlohmann::json &) {
+  namespace fs = std::filesystem;
+  const CsvData table = readCsv((fs::path(run_dir) / "creep.csv").string());
+  const int time = table.column("time_s"), strain = table.column("axial_strain"),
+            kind = table.column("kind");
+  OedometerResult result;
+  for (const auto &row : table.rows) {
+    CreepRow r;
+    r.time_s = std::stod(row[time]);
+    r.axial_strain = std::stod(row[strain]);
+    r.kind = row[kind];
+    result.creep.push_back(r);
+  }
+  if (result.creep.empty()) throw ScenarioError(table.path + ": no rows");
+  result.end_time_s = result.creep.back().time_s;
+  result.final_strain = result.creep.back().axial_strain;
+  const std::string summary_path = (fs::path(run_dir) / "summary.json").string();
+  nlohmann::json summary;
+  {
+    std::ifstream in(summary_path);
+    if (!in) throw ScenarioError(summary_path + ": cannot open");
+    in >> summary;
+  }
+  const CompressibilityIndex index = compressibilityIndex(result);
+  summary["lambda_t"] = index.defined ? nlohmann::json(index.lambda_t) : nlohmann::json(nullptr);
+  summary["lambda_t_t1_s"] = index.t1_s;
+  summary["lambda_t_t2_s"] = index.t2_s;
+  summary["lambda_t_fitted_slope"] = index.fitted_slope;
+  writeJson(summary_path, summary);
+}
+
 // crack.parameter_set = "text": the paper's text (Sect. 5.2) for limestone,
 // K_c = 1.0 MPa m^0.5 and K_0 = 0.3 K_c (Atkinson and Meredith), instead of Table 1.
 void deriveOedometerParams(ParamSet &params) {
@@ -346,7 +380,10 @@ ScenarioKind oedometerScenarioKind() {
   return {"oedometer_creep",
           "confined specimen under constant vertical stress; event-driven creep of virtual cracks "
           "(paper Sect. 5)",
-          oedometerParams, runOedometerScenario, deriveOedometerParams};
+          oedometerParams,
+          runOedometerScenario,
+          deriveOedometerParams,
+          analyzeOedometer};
 }
 
 } // namespace rc

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 
 namespace rc {
 
@@ -80,6 +81,27 @@ void runScenario(const ScenarioKind &kind, const RunContext &context) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   manifest["status"] = "complete";
   writeJson(manifest_path, manifest);
+}
+
+void analyzeRun(const std::string &run_dir) {
+  namespace fs = std::filesystem;
+  const std::string manifest_path = (fs::path(run_dir) / "manifest.json").string();
+  std::ifstream in(manifest_path);
+  if (!in) throw ScenarioError(fmt::format("{}: no manifest: not a run directory", manifest_path));
+  nlohmann::json manifest;
+  try {
+    in >> manifest;
+  } catch (const nlohmann::json::exception &e) {
+    throw ScenarioError(fmt::format("{}: not JSON: {}", manifest_path, e.what()));
+  }
+  if (manifest.value("status", "") != "complete")
+    throw ScenarioError(fmt::format("{}: the run is not complete (status '{}')", manifest_path,
+                                    manifest.value("status", "")));
+  const ScenarioKind *kind = findScenarioKind(manifest.value("kind", ""));
+  if (!kind || !kind->analyze)
+    throw ScenarioError(
+        fmt::format("{}: kind '{}' has no analysis", manifest_path, manifest.value("kind", "")));
+  kind->analyze(run_dir, manifest);
 }
 
 } // namespace rc

@@ -27,7 +27,14 @@ struct ScenarioKind {
   /// Optional: derives parameters from others once all are read (presets), so
   /// that the manifest records the values the run uses.
   std::function<void(ParamSet &)> derive = nullptr;
+  /// Optional: recomputes the derived figures of a finished run from its raw
+  /// outputs (run directory, its manifest), so analysis changes need no rerun.
+  std::function<void(const std::string &, const nlohmann::json &)> analyze = nullptr;
 };
+
+/// `rockcreep analyze`: checks the run is complete and calls its kind's analysis.
+/// Throws ScenarioError.
+void analyzeRun(const std::string &run_dir);
 
 const std::vector<ScenarioKind> &scenarioKinds();
 /// Null if no kind has that name.

@@ -1,0 +1,53 @@
+#include "record/csv_read.h"
+
+#include "scenarios/params.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace rc {
+
+namespace {
+
+std::vector<std::string> split(const std::string &line) {
+  std::vector<std::string> cells;
+  std::stringstream stream(line);
+  std::string cell;
+  while (std::getline(stream, cell, ',')) cells.push_back(cell);
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+} // namespace
+
+int CsvData::column(const std::string &name) const {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return int(i);
+  throw ScenarioError(fmt::format("{}: no column '{}'", path, name));
+}
+
+CsvData readCsv(const std::string &path) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(fmt::format("{}: cannot open", path));
+  CsvData data;
+  data.path = path;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (number == 1) {
+      data.header = split(line);
+      continue;
+    }
+    if (line.empty()) continue;
+    std::vector<std::string> cells = split(line);
+    if (cells.size() != data.header.size())
+      throw ScenarioError(fmt::format("{}:{}: {} cells, the header has {}", path, number,
+                                      cells.size(), data.header.size()));
+    data.rows.push_back(std::move(cells));
+  }
+  if (data.header.empty()) throw ScenarioError(fmt::format("{}: empty file", path));
+  return data;
+}
+
+} // namespace rc
