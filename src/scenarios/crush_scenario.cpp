@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <numbers>
 #include <thread>
 
 namespace rc {
@@ -276,7 +277,7 @@ void runCrush(const RunContext &context) {
           .add(x.bond)
           .add(x.k.mode_I)
           .add(x.k.mode_II)
-          .add(x.mts.kink_angle_rad * 180.0 / 3.141592653589793)
+          .add(x.mts.kink_angle_rad * 180.0 / std::numbers::pi)
           .add(x.mts.equivalent_Pa_sqrt_m)
           .add(x.half_length_m)
           .add(x.closed ? 1 : 0)

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <unistd.h>
 
@@ -203,7 +204,7 @@ void runOedometerScenario(const RunContext &context) {
         .add(f.bond_point_m.y())
         .add(f.k.mode_I)
         .add(f.k.mode_II)
-        .add(f.kink_angle_rad * 180.0 / 3.141592653589793)
+        .add(f.kink_angle_rad * 180.0 / std::numbers::pi)
         .add(f.ke_over_kc)
         .add(f.drawn_half_length_m)
         .add(f.half_length_m)
