@@ -31,6 +31,7 @@ add_library(rockcreep_engine STATIC
   src/fracture/split.cpp
   src/fracture/particle.cpp
   src/fracture/breakage.cpp
+  src/fracture/fragment_sizes.cpp
   src/world/world.cpp
   src/contact/min_energy.cpp
   src/contact/world_contacts.cpp
@@ -45,6 +46,8 @@ add_library(rockcreep_engine STATIC
   src/record/files.cpp
   src/record/csv_read.cpp
   src/record/vtk.cpp
+  src/record/pvd.cpp
+  src/record/snapshot_tables.cpp
   src/analysis/weibull.cpp
   src/analysis/psd.cpp
 )
@@ -73,6 +76,7 @@ if(ROCKCREEP_BUILD_TESTS)
     tests/min_energy_test.cpp
     tests/creep_clock_test.cpp
     tests/oedometer_test.cpp
+    tests/psd_test.cpp
   )
   target_link_libraries(rockcreep_tests PRIVATE rockcreep::engine GTest::gtest_main)
   target_compile_definitions(rockcreep_tests PRIVATE

@@ -25,9 +25,9 @@ OedometerDef tinySpecimen(const std::vector<std::string> &extra = {}) {
   return oedometerDef(context.params, context.scenario_file);
 }
 
-double pieceArea(const std::vector<SizedPiece> &pieces) {
+double pieceArea(const std::vector<FragmentRecord> &fragments) {
   double area = 0.0;
-  for (const SizedPiece &p : pieces) area += p.mass;
+  for (const FragmentRecord &f : fragments) area += f.area_m2;
   return area;
 }
 
@@ -40,8 +40,8 @@ TEST(Oedometer, TinySpecimenRunsWithPhysicalInvariants) {
   ASSERT_FALSE(r.creep.empty());
   EXPECT_GT(r.failures.size(), 0u);
   // Solid area is conserved through every split (relative 1e-12).
-  EXPECT_NEAR(pieceArea(r.pieces_final), r.solid_area_m2, 1e-12 * r.solid_area_m2);
-  EXPECT_NEAR(pieceArea(r.pieces_prepared), r.solid_area_m2, 1e-12 * r.solid_area_m2);
+  EXPECT_NEAR(pieceArea(r.fragments_final), r.solid_area_m2, 1e-12 * r.solid_area_m2);
+  EXPECT_NEAR(pieceArea(r.fragments_prepared), r.solid_area_m2, 1e-12 * r.solid_area_m2);
   const double r_min = cellRadiusForDiameter_m(0.005);
   for (std::size_t i = 0; i < r.creep.size(); ++i) {
     const CreepRow &row = r.creep[i];

@@ -197,6 +197,7 @@ void CrushTest::failCracks(const std::vector<CrackAtUnitLoad> &cracks, double lo
 
 CrushResult CrushTest::run(const std::string &vtk_prefix) {
   build();
+  result_.fragments_initial = fragmentRecords(world_);
   if (!vtk_prefix.empty()) writeFragmentsVtp(world_, vtk_prefix + "_initial.vtp");
 
   const double max_travel_m = def_.max_travel_ratio * def_.diameter_m;
@@ -283,6 +284,7 @@ CrushResult CrushTest::run(const std::string &vtk_prefix) {
     result_.peak_strength_Pa = result_.peak_force_N_per_m / result_.peak_gap_m;
   result_.fragments = int(world_.aliveFragments().size());
   result_.largest_fragment_cells = largestFragmentCells(world_, 0);
+  result_.fragments_final = fragmentRecords(world_);
   if (!vtk_prefix.empty()) writeFragmentsVtp(world_, vtk_prefix + "_final.vtp");
   return result_;
 }

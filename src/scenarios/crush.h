@@ -14,6 +14,7 @@
 #include "bonds/bond_network.h"
 #include "contact/world_contacts.h"
 #include "crack/crack.h"
+#include "fracture/fragment_sizes.h"
 #include "geometry/cluster.h"
 #include "world/world.h"
 
@@ -94,6 +95,8 @@ struct CrushResult {
   double max_equilibrium_residual = 0.0; ///< of the min-energy solves (relative)
   std::vector<CurvePoint> curve;
   std::vector<CrackFailure> failures;
+  std::vector<FragmentRecord> fragments_initial; ///< the particle at rest, before loading
+  std::vector<FragmentRecord> fragments_final;   ///< when the test stopped
 };
 
 /// Runs one particle. rng_stream selects the particle's own random stream of

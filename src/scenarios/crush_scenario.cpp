@@ -3,6 +3,8 @@
 #include "analysis/weibull.h"
 #include "record/csv_read.h"
 #include "record/files.h"
+#include "record/pvd.h"
+#include "record/snapshot_tables.h"
 #include "scenarios/common_params.h"
 
 #include <fmt/format.h>
@@ -56,6 +58,11 @@ std::vector<ParamSpec> crushParams() {
       integerParam("test.threads", "worker threads (0: all cores)", 0, 0, 256),
       flagParam("output.vtk", "write VTK snapshots of every particle", true),
       flagParam("output.curves", "write one force-displacement CSV per particle", true),
+      flagParam("output.tables", "write fragments.csv of every particle, initial and final", true),
+      choiceParam("output.sieve_size",
+                  "2D sieve size of a fragment: equivalent_diameter sqrt(4 A / pi) or min_feret "
+                  "(narrowest caliper width)",
+                  "equivalent_diameter", {"equivalent_diameter", "min_feret"}),
       numberParam("numerics.time_step_s", "s", "numerical time step (not creep time)",
                   d.world.time_step_s, 1e-9, 10.0),
       integerParam("numerics.velocity_iterations", "Box2D velocity iterations",
@@ -208,6 +215,9 @@ void runCrush(const RunContext &context) {
   if (!vtk_dir.empty()) fs::create_directories(vtk_dir);
   if (params.flag("output.curves")) fs::create_directories(out / "curves");
 
+  SieveSize sieve = SieveSize::equivalent_diameter;
+  parseSieveSize(params.text("output.sieve_size"), sieve);
+  PvdCollection pvd; // step 0: every particle at rest, step 1: when its test stopped
   std::vector<CrushResult> all;
   for (std::size_t k = 0; k < diameters.size(); ++k) {
     def.diameter_m = diameters[k];
@@ -286,7 +296,19 @@ void runCrush(const RunContext &context) {
     }
     if (params.flag("output.curves"))
       writeCurve(r, (out / "curves" / fmt::format("particle_{:04d}.csv", i)).string());
+    for (const auto &[stage, records] :
+         {std::pair{"initial", &r.fragments_initial}, std::pair{"final", &r.fragments_final}}) {
+      const std::string name = fmt::format("particle_{:04d}_{}", i, stage);
+      if (params.flag("output.tables")) {
+        fs::create_directories(out / "snapshots" / name);
+        writeFragmentsCsv(*records, sieve, (out / "snapshots" / name / "fragments.csv").string());
+      }
+      if (!vtk_dir.empty())
+        pvd.add(stage == std::string("initial") ? 0.0 : 1.0, int(i), name + ".vtp",
+                fmt::format("particle {} {}", i, stage));
+    }
   }
+  if (!vtk_dir.empty()) pvd.write((fs::path(vtk_dir) / "run.pvd").string());
   table.write((out / "crush_results.csv").string());
   failures.write((out / "failures.csv").string());
 

@@ -5,6 +5,8 @@
 #include "fracture/breakage.h"
 #include "fracture/particle.h"
 #include "record/files.h"
+#include "record/pvd.h"
+#include "record/snapshot_tables.h"
 #include "record/vtk.h"
 #include "scenarios/params.h"
 #include "units/random.h"
@@ -42,17 +44,6 @@ double boundingRadius_m(const ClusterGeometry &g, Vec2 &centroid) {
   return radius;
 }
 
-// Every fragment as a sieved piece: equivalent-circle diameter and area.
-std::vector<SizedPiece> fragmentPieces(const World &world) {
-  std::vector<SizedPiece> pieces;
-  for (int id : world.aliveFragments()) {
-    const Fragment &f = world.fragments()[id];
-    const double area = world.particle(f.particle).geometry.cellArea_m2() * double(f.cells.size());
-    pieces.push_back({equivalentDiameter_m(area), area});
-  }
-  return pieces;
-}
-
 class OedometerTest {
 public:
   OedometerTest(const OedometerDef &def, std::uint64_t seed)
@@ -80,12 +71,12 @@ private:
   double gap_m() const {
     return world_->boundaryPosition_m(top_).y() - top_half_thickness_m_ - bottom_surface_y_m_;
   }
-  void snapshot(const std::string &vtk_dir, const std::string &name) const;
+  void snapshot(const std::string &vtk_dir, const std::string &name, double time_s);
   /// Every def_.vtk_every_events failures (0: never).
-  void periodicSnapshot(const std::string &vtk_dir) {
+  void periodicSnapshot(const std::string &vtk_dir, double time_s) {
     const int events = int(result_.failures.size());
     if (def_.vtk_every_events <= 0 || events < next_snapshot_events_) return;
-    snapshot(vtk_dir, fmt::format("event_{:06d}", events));
+    snapshot(vtk_dir, fmt::format("event_{:06d}", events), time_s);
     next_snapshot_events_ = events + def_.vtk_every_events;
   }
 
@@ -108,6 +99,8 @@ private:
   std::vector<ContactPoint> last_contacts_;  ///< of the last evaluation (bond-load model)
   std::vector<CrackEvaluation> last_cracks_; ///< of the last evaluation
   int bonds_broken_ = 0;
+  PvdCollection pvd_; ///< the VTK snapshots so far
+  int snapshots_written_ = 0;
 };
 
 void OedometerTest::build() {
@@ -329,34 +322,51 @@ void OedometerTest::record(const char *kind, long steps, const std::vector<Crack
   result_.creep.push_back(row);
 }
 
-// Fragments, and once loaded, bonds (K_e / K_c, state) and contact force chains.
-void OedometerTest::snapshot(const std::string &vtk_dir, const std::string &name) const {
+// Fragments, and once loaded, bonds (K_e / K_c, state) and contact force
+// chains: as tables (def_.tables_dir/name/) and as VTK files (vtk_dir).
+void OedometerTest::snapshot(const std::string &vtk_dir, const std::string &name, double time_s) {
+  const bool loaded = !(last_cracks_.empty() && last_contacts_.empty());
+  if (!def_.tables_dir.empty()) {
+    const std::filesystem::path dir = std::filesystem::path(def_.tables_dir) / name;
+    std::filesystem::create_directories(dir);
+    writeFragmentsCsv(fragmentRecords(*world_), def_.sieve_size, (dir / "fragments.csv").string());
+    if (loaded)
+      writeBondsCsv(*world_, last_cracks_, def_.crack.toughness_Pa_sqrt_m,
+                    (dir / "bonds.csv").string());
+  }
   if (vtk_dir.empty()) return;
   const std::filesystem::path dir(vtk_dir);
+  const double step = snapshots_written_++; // ParaView's time index: snapshots in order
+  const std::string label = fmt::format("{}: creep time {:.6g} s", name, time_s);
   writeFragmentsVtp(*world_, (dir / (name + ".vtp")).string());
-  if (last_cracks_.empty() && last_contacts_.empty()) return;
-  std::vector<VtkLine> bonds;
-  for (const CrackEvaluation &c : last_cracks_) {
-    const Pose pose = world_->fragmentPose(c.fragment);
-    const ClusterGeometry &g = world_->particle(c.particle).geometry;
-    const BondGeometry &b = g.bonds[c.bond];
-    bonds.push_back({pose.toWorld(g.cell_centres_m[b.cell_a]),
-                     pose.toWorld(g.cell_centres_m[b.cell_b]),
-                     {c.mts.equivalent_Pa_sqrt_m / def_.crack.toughness_Pa_sqrt_m,
-                      double(int(c.state)), c.normal_stress_Pa, double(c.particle)}});
+  pvd_.add(step, 0, name + ".vtp", label);
+  if (loaded) {
+    std::vector<VtkLine> bonds;
+    for (const CrackEvaluation &c : last_cracks_) {
+      const Pose pose = world_->fragmentPose(c.fragment);
+      const ClusterGeometry &g = world_->particle(c.particle).geometry;
+      const BondGeometry &b = g.bonds[c.bond];
+      bonds.push_back({pose.toWorld(g.cell_centres_m[b.cell_a]),
+                       pose.toWorld(g.cell_centres_m[b.cell_b]),
+                       {c.mts.equivalent_Pa_sqrt_m / def_.crack.toughness_Pa_sqrt_m,
+                        double(int(c.state)), c.normal_stress_Pa, double(c.particle)}});
+    }
+    writeLinesVtp(bonds, {"Ke_over_Kc", "state", "sigma_n_Pa", "particle_id"},
+                  (dir / (name + "_bonds.vtp")).string());
+    std::vector<VtkLine> chains;
+    auto centreOf = [&](const BodyRef &ref, const Vec2 &point) {
+      return ref.fragment >= 0 ? world_->fragmentCentre_m(ref.fragment) : point;
+    };
+    for (const ContactPoint &c : last_contacts_)
+      chains.push_back({centreOf(c.a, c.point_m),
+                        centreOf(c.b, c.point_m),
+                        {c.normal_force_N, c.tangent_force_N}});
+    writeLinesVtp(chains, {"normal_force_N_per_m", "tangent_force_N_per_m"},
+                  (dir / (name + "_contacts.vtp")).string());
+    pvd_.add(step, 1, name + "_bonds.vtp", label);
+    pvd_.add(step, 2, name + "_contacts.vtp", label);
   }
-  writeLinesVtp(bonds, {"Ke_over_Kc", "state", "sigma_n_Pa", "particle_id"},
-                (dir / (name + "_bonds.vtp")).string());
-  std::vector<VtkLine> chains;
-  auto centreOf = [&](const BodyRef &ref, const Vec2 &point) {
-    return ref.fragment >= 0 ? world_->fragmentCentre_m(ref.fragment) : point;
-  };
-  for (const ContactPoint &c : last_contacts_)
-    chains.push_back({centreOf(c.a, c.point_m),
-                      centreOf(c.b, c.point_m),
-                      {c.normal_force_N, c.tangent_force_N}});
-  writeLinesVtp(chains, {"normal_force_N_per_m", "tangent_force_N_per_m"},
-                (dir / (name + "_contacts.vtp")).string());
+  pvd_.write((dir / "run.pvd").string()); // after every snapshot: valid if the run stops
 }
 
 long OedometerTest::prepare() {
@@ -377,7 +387,7 @@ long OedometerTest::prepare() {
   result_.initial_height_m = gap_m();
   result_.preparation_porosity =
       1.0 - result_.solid_area_m2 / (def_.width_m * result_.initial_height_m);
-  result_.pieces_prepared = fragmentPieces(*world_);
+  result_.fragments_prepared = fragmentRecords(*world_);
   if (!def_.specimen_out.empty()) writeSpecimen(def_.specimen_out);
   world_->setTimeStep(creep_time_step_s_, def_.damping_per_step / creep_time_step_s_);
   return steps;
@@ -459,9 +469,9 @@ long OedometerTest::loadTo(double stress_Pa) {
 
 OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn &progress) {
   build();
-  snapshot(vtk_dir, "initial");
+  snapshot(vtk_dir, "initial", 0.0);
   long steps = prepare();
-  snapshot(vtk_dir, "prepared");
+  snapshot(vtk_dir, "prepared", 0.0);
   steps += loadTo(def_.stress_Pa);
 
   // Instantaneous phase: every crack at K_c fails, cascade until none.
@@ -480,14 +490,14 @@ OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn 
     const long event_steps = settleEquilibrium();
     current = evaluate();
     record("critical", event_steps, current, time_s);
-    periodicSnapshot(vtk_dir);
+    periodicSnapshot(vtk_dir, time_s);
     return true;
   };
   while (int(result_.failures.size()) < def_.max_events && failCritical(cracks)) {
     if (progress) progress(result_);
   }
   result_.instantaneous_strain = result_.creep.back().axial_strain;
-  snapshot(vtk_dir, "loaded");
+  snapshot(vtk_dir, "loaded", time_s);
 
   // Creep: jump to the next subcritical failure, growing every crack exactly.
   result_.stop_reason = "event cap";
@@ -524,13 +534,13 @@ OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn 
     const long event_steps = settleEquilibrium();
     cracks = evaluate();
     record("subcritical", event_steps, cracks, time_s);
-    periodicSnapshot(vtk_dir);
+    periodicSnapshot(vtk_dir, time_s);
     if (progress) progress(result_);
   }
   result_.end_time_s = time_s;
   result_.final_strain = result_.creep.back().axial_strain;
-  result_.pieces_final = fragmentPieces(*world_);
-  snapshot(vtk_dir, "final");
+  result_.fragments_final = fragmentRecords(*world_);
+  snapshot(vtk_dir, "final", time_s);
   return result_;
 }
 

@@ -8,10 +8,10 @@
 // the bond-load model at that geometry (min_energy by default).
 #pragma once
 
-#include "analysis/psd.h"
 #include "bonds/bond_network.h"
 #include "contact/world_contacts.h"
 #include "crack/crack.h"
+#include "fracture/fragment_sizes.h"
 #include "geometry/cluster.h"
 #include "geometry/grading.h"
 
@@ -47,7 +47,11 @@ struct OedometerDef {
   double end_time_s = 1e10;              ///< creep time to stop at
   double local_breakage_max_fraction = 0.2;
   int max_events = 100000;
-  int vtk_every_events = 0; ///< VTK snapshot every this many failures (0: none between)
+  int vtk_every_events = 0; ///< snapshot every this many failures (0: none between)
+  std::string
+      tables_dir; ///< per-snapshot fragments.csv, bonds.csv go to tables_dir/NAME/ (empty: none)
+  SieveSize sieve_size =
+      SieveSize::equivalent_diameter; ///< the sieve_size_m column of fragments.csv
   // Numerics.
   double step_ratio = 0.002;                   ///< a dt^2 / r_min at the creep stress
   double damping_per_step = 0.05;              ///< velocity lost per step, at the test stresses
@@ -106,14 +110,15 @@ struct OedometerResult {
   double time_settling_s = 0.0, time_contacts_s = 0.0, time_bonds_s = 0.0, time_cracks_s = 0.0;
   std::vector<CreepRow> creep;
   std::vector<FailureRow> failures;
-  std::vector<SizedPiece> pieces_prepared; ///< fragments (D_eq, area) after preparation
-  std::vector<SizedPiece> pieces_final;    ///< at the end
+  std::vector<FragmentRecord> fragments_prepared; ///< after preparation
+  std::vector<FragmentRecord> fragments_final;    ///< at the end
 };
 
 /// Progress of a long run: creep time, events so far, and a line of text.
 using ProgressFn = std::function<void(const OedometerResult &)>;
 
-/// Runs one specimen. vtk_dir, if not empty, receives snapshots.
+/// Runs one specimen. vtk_dir, if not empty, receives VTK snapshots and their
+/// collection run.pvd; def.tables_dir the snapshots' tables.
 OedometerResult runOedometer(const OedometerDef &def, std::uint64_t seed,
                              const std::string &vtk_dir = "", const ProgressFn &progress = {});
 

@@ -3,6 +3,7 @@
 #include "analysis/weibull.h"
 #include "record/csv_read.h"
 #include "record/files.h"
+#include "record/snapshot_tables.h"
 #include "scenarios/common_params.h"
 
 #include <fmt/format.h>
@@ -71,6 +72,11 @@ std::vector<ParamSpec> oedometerParams() {
       flagParam("output.save_specimen", "write the prepared specimen as specimen.json", true),
       integerParam("output.vtk_every_events", "also a snapshot every this many failures (0: none)",
                    0, 0, 1e9),
+      flagParam("output.tables", "write fragments.csv and bonds.csv of every snapshot", true),
+      choiceParam("output.sieve_size",
+                  "2D sieve size of a fragment: equivalent_diameter sqrt(4 A / pi) or min_feret "
+                  "(narrowest caliper width)",
+                  "equivalent_diameter", {"equivalent_diameter", "min_feret"}),
       choiceParam(
           "crack.parameter_set",
           "table1: K_c, K_0 from crack.* (Table 1: 0.5, 0.15 MPa m^0.5); text: the paper's text, "
@@ -112,20 +118,58 @@ std::vector<std::string> splitList(const std::string &text) {
   return items;
 }
 
-void writePsd(const std::vector<SizedPiece> &pieces, const std::string &path) {
-  // Sieves: a geometric series from the smallest to the largest piece.
-  double lo = 1e300, hi = 0.0;
-  for (const SizedPiece &p : pieces) {
-    lo = std::min(lo, p.size_m);
-    hi = std::max(hi, p.size_m);
-  }
-  std::vector<double> sieves;
-  constexpr int kSieves = 30;
-  for (int k = 0; k <= kSieves; ++k) sieves.push_back(lo * std::pow(hi / lo, double(k) / kSieves));
-  const std::vector<double> passing = percentPassing(pieces, sieves);
+// Raw curve: percent passing at every distinct piece size.
+void writeRawPsd(std::vector<SizedPiece> pieces, const std::string &path) {
+  std::sort(pieces.begin(), pieces.end(),
+            [](const SizedPiece &a, const SizedPiece &b) { return a.size_m < b.size_m; });
+  std::vector<double> sizes;
+  for (const SizedPiece &p : pieces)
+    if (sizes.empty() || p.size_m > sizes.back()) sizes.push_back(p.size_m);
+  const std::vector<double> passing = percentPassing(pieces, sizes);
   CsvTable table({"size_m", "percent_passing"});
-  for (std::size_t k = 0; k < sieves.size(); ++k) table.row().add(sieves[k]).add(passing[k]);
+  for (std::size_t k = 0; k < sizes.size(); ++k) table.row().add(sizes[k]).add(passing[k]);
   table.write(path);
+}
+
+nlohmann::json measuresJson(const GradingMeasures &g) {
+  return {{"D10_m", g.d10_m}, {"D30_m", g.d30_m},   {"D50_m", g.d50_m},
+          {"D60_m", g.d60_m}, {"Cu", g.uniformity}, {"Cc", g.curvature}};
+}
+
+// psd_initial.csv, psd_final.csv (raw sizes), psd_sieves.csv (standard
+// sieves) from the fragments after preparation and at the end; returns the
+// measures for summary.json.
+nlohmann::json writePsdOutputs(const std::filesystem::path &out,
+                               const std::vector<FragmentRecord> &prepared,
+                               const std::vector<FragmentRecord> &final, SieveSize sieve) {
+  const std::vector<SizedPiece> before = sievedPieces(prepared, sieve),
+                                after = sievedPieces(final, sieve);
+  writeRawPsd(before, (out / "psd_initial.csv").string());
+  writeRawPsd(after, (out / "psd_final.csv").string());
+  const std::vector<double> &sieves = standardSieves_m();
+  const std::vector<double> passing_before = percentPassing(before, sieves),
+                            passing_after = percentPassing(after, sieves);
+  CsvTable table({"sieve_m", "percent_passing_initial", "percent_passing_final"});
+  for (std::size_t k = 0; k < sieves.size(); ++k)
+    table.row().add(sieves[k]).add(passing_before[k]).add(passing_after[k]);
+  table.write((out / "psd_sieves.csv").string());
+  const GradingMeasures initial = gradingMeasures(before), at_end = gradingMeasures(after);
+  return {{"sieve_size", toString(sieve)},
+          {"size_measure", sieve == SieveSize::min_feret
+                               ? "minimum Feret width of each fragment (narrowest caliper opening)"
+                               : "equivalent-circle diameter sqrt(4 A / pi) of each fragment"},
+          {"D50_initial_m", initial.d50_m},
+          {"D50_final_m", at_end.d50_m},
+          {"initial", measuresJson(initial)},
+          {"final", measuresJson(at_end)},
+          {"breakage",
+           {{"hardin_Br", hardinRelativeBreakage(before, after)},
+            {"hardin_Bp_initial", hardinBreakagePotential(before)},
+            {"marsal_Bg_percent", marsalBreakage(before, after, sieves)},
+            {"definition", "hardin_Br: Hardin (1985) relative breakage, (B_p before - B_p after) / "
+                           "B_p before, B_p = mass mean of log10(d / 0.074 mm); marsal_Bg_percent: "
+                           "Marsal (1967), sum of positive differences of the percent retained on "
+                           "the standard sieves of psd_sieves.csv"}}}};
 }
 
 void runOedometerScenario(const RunContext &context) {
@@ -135,6 +179,7 @@ void runOedometerScenario(const RunContext &context) {
   if (context.params.flag("output.save_specimen"))
     def.specimen_out = (out / "specimen.json").string();
   const std::string vtk_dir = context.params.flag("output.vtk") ? (out / "vtk").string() : "";
+  if (context.params.flag("output.tables")) def.tables_dir = (out / "snapshots").string();
   if (!vtk_dir.empty()) fs::create_directories(vtk_dir);
 
   // Progress: one updating line on a terminal, plain lines every 10 s otherwise.
@@ -212,8 +257,6 @@ void runOedometerScenario(const RunContext &context) {
         .add(f.pattern)
         .add(f.pieces);
   events.write((out / "events.csv").string());
-  writePsd(result.pieces_prepared, (out / "psd_initial.csv").string());
-  writePsd(result.pieces_final, (out / "psd_final.csv").string());
 
   const CompressibilityIndex index = compressibilityIndex(result);
   int subcritical = 0, critical = 0, local = 0, mixed = 0;
@@ -259,9 +302,8 @@ void runOedometerScenario(const RunContext &context) {
                            {"contact_forces", result.time_contacts_s},
                            {"bond_solves", result.time_bonds_s},
                            {"crack_evaluation", result.time_cracks_s}};
-  summary["psd"] = {{"size_measure", "equivalent-circle diameter sqrt(4 A / pi) of each fragment"},
-                    {"D50_initial_m", sizeAtPercentPassing(result.pieces_prepared, 50.0)},
-                    {"D50_final_m", sizeAtPercentPassing(result.pieces_final, 50.0)}};
+  summary["psd"] =
+      writePsdOutputs(out, result.fragments_prepared, result.fragments_final, def.sieve_size);
   writeJson((out / "summary.json").string(), summary);
   if (result.warnings_step_cap > 0 && !context.quiet)
     std::fprintf(stderr, "rockcreep: warning: %d equilibria stopped at numerics.max_settle_steps\n",
@@ -297,6 +339,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   d.fragment_compliance = p.flag("contact.fragment_compliance");
   d.crack = crackParamsFrom(p);
   d.vtk_every_events = int(p.integer("output.vtk_every_events"));
+  parseSieveSize(p.text("output.sieve_size"), d.sieve_size);
   d.stress_Pa = p.number("test.stress_Pa");
   d.end_time_s = p.number("test.end_time_s");
   d.max_events = int(p.integer("test.max_events"));
@@ -338,7 +381,7 @@ CompressibilityIndex compressibilityIndex(const OedometerResult &result) {
 }
 
 // Recomputes the lambda_t figures of summary.json from creep.csv.
-void analyzeOedometer(const std::string &run_dir, const nlohmann::json &) {
+void analyzeOedometer(const std::string &run_dir, const nlohmann::json &manifest) {
   namespace fs = std::filesystem;
   const CsvData table = readCsv((fs::path(run_dir) / "creep.csv").string());
   const int time = table.column("time_s"), strain = table.column("axial_strain"),
@@ -366,6 +409,21 @@ void analyzeOedometer(const std::string &run_dir, const nlohmann::json &) {
   summary["lambda_t_t1_s"] = index.t1_s;
   summary["lambda_t_t2_s"] = index.t2_s;
   summary["lambda_t_fitted_slope"] = index.fitted_slope;
+
+  // PSD files and measures from the fragment tables (runs with output.tables).
+  const fs::path snapshots = fs::path(run_dir) / "snapshots";
+  if (fs::exists(snapshots / "prepared" / "fragments.csv") &&
+      fs::exists(snapshots / "final" / "fragments.csv")) {
+    const std::string sieve_text =
+        manifest.value("/parameters/output.sieve_size"_json_pointer, "equivalent_diameter");
+    SieveSize sieve;
+    if (!parseSieveSize(sieve_text, sieve))
+      throw ScenarioError(fmt::format(
+          "key 'output.sieve_size': '{}' is not equivalent_diameter or min_feret", sieve_text));
+    summary["psd"] = writePsdOutputs(
+        run_dir, readFragmentsCsv((snapshots / "prepared" / "fragments.csv").string()),
+        readFragmentsCsv((snapshots / "final" / "fragments.csv").string()), sieve);
+  }
   writeJson(summary_path, summary);
 }
 

@@ -83,7 +83,7 @@ void runScenario(const ScenarioKind &kind, const RunContext &context) {
   writeJson(manifest_path, manifest);
 }
 
-void analyzeRun(const std::string &run_dir) {
+void analyzeRun(const std::string &run_dir, const std::vector<std::string> &overrides) {
   namespace fs = std::filesystem;
   const std::string manifest_path = (fs::path(run_dir) / "manifest.json").string();
   std::ifstream in(manifest_path);
@@ -101,6 +101,17 @@ void analyzeRun(const std::string &run_dir) {
   if (!kind || !kind->analyze)
     throw ScenarioError(
         fmt::format("{}: kind '{}' has no analysis", manifest_path, manifest.value("kind", "")));
+  // Analysis options (e.g. output.sieve_size) replace the recorded values for
+  // this analysis only; the manifest keeps what the run used.
+  for (const std::string &assignment : overrides) {
+    const auto equals = assignment.find('=');
+    const std::string key = assignment.substr(0, equals);
+    if (equals == std::string::npos || !manifest["parameters"].contains(key))
+      throw ScenarioError(fmt::format("--set '{}': expected key=value with a key of this run's "
+                                      "parameters",
+                                      assignment));
+    manifest["parameters"][key] = assignment.substr(equals + 1);
+  }
   kind->analyze(run_dir, manifest);
 }
 

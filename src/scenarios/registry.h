@@ -34,7 +34,7 @@ struct ScenarioKind {
 
 /// `rockcreep analyze`: checks the run is complete and calls its kind's analysis.
 /// Throws ScenarioError.
-void analyzeRun(const std::string &run_dir);
+void analyzeRun(const std::string &run_dir, const std::vector<std::string> &overrides = {});
 
 const std::vector<ScenarioKind> &scenarioKinds();
 /// Null if no kind has that name.

@@ -1,0 +1,29 @@
+// ParaView data collections (.pvd): one file that lists a run's VTK snapshots
+// in order, so ParaView plays them as a time series.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace rc {
+
+class PvdCollection {
+public:
+  /// One dataset: `file` relative to the .pvd's directory; datasets with the
+  /// same step are shown together, told apart by `part` (fragments, bonds, ...).
+  /// `label` (e.g. the snapshot name and creep time) goes in a comment.
+  void add(double step, int part, const std::string &file, const std::string &label);
+  bool empty() const { return datasets_.empty(); }
+  /// Writes the collection (atomically).
+  void write(const std::string &path) const;
+
+private:
+  struct Dataset {
+    double step;
+    int part;
+    std::string file, label;
+  };
+  std::vector<Dataset> datasets_;
+};
+
+} // namespace rc

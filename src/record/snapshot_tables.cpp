@@ -1,0 +1,96 @@
+#include "record/snapshot_tables.h"
+
+#include "record/csv_read.h"
+#include "record/files.h"
+#include "scenarios/params.h"
+
+#include <fmt/format.h>
+
+#include <numbers>
+#include <stdexcept>
+
+namespace rc {
+
+void writeFragmentsCsv(const std::vector<FragmentRecord> &records, SieveSize sieve,
+                       const std::string &path) {
+  CsvTable table({"fragment", "particle", "cells", "area_m2", "equivalent_diameter_m",
+                  "min_feret_m", "sieve_size_m", "mass_kg_per_m", "centroid_x_m", "centroid_y_m"});
+  for (const FragmentRecord &r : records)
+    table.row()
+        .add(r.fragment)
+        .add(r.particle)
+        .add(r.cells)
+        .add(r.area_m2)
+        .add(r.equivalent_diameter_m)
+        .add(r.min_feret_m)
+        .add(r.sieveSize_m(sieve))
+        .add(r.mass_kg)
+        .add(r.centroid_m.x())
+        .add(r.centroid_m.y());
+  table.write(path);
+}
+
+std::vector<FragmentRecord> readFragmentsCsv(const std::string &path) {
+  const CsvData table = readCsv(path);
+  const int fragment = table.column("fragment"), particle = table.column("particle"),
+            cells = table.column("cells"), area = table.column("area_m2"),
+            equivalent = table.column("equivalent_diameter_m"), feret = table.column("min_feret_m"),
+            mass = table.column("mass_kg_per_m"), x = table.column("centroid_x_m"),
+            y = table.column("centroid_y_m");
+  std::vector<FragmentRecord> records;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const auto &row = table.rows[i];
+    try {
+      FragmentRecord r;
+      r.fragment = std::stoi(row[fragment]);
+      r.particle = std::stoi(row[particle]);
+      r.cells = std::stoi(row[cells]);
+      r.area_m2 = std::stod(row[area]);
+      r.equivalent_diameter_m = std::stod(row[equivalent]);
+      r.min_feret_m = std::stod(row[feret]);
+      r.mass_kg = std::stod(row[mass]);
+      r.centroid_m = Vec2(std::stod(row[x]), std::stod(row[y]));
+      records.push_back(r);
+    } catch (const std::logic_error &) { // stoi/stod: not a number
+      throw ScenarioError(fmt::format("{}:{}: not a number in a fragment row", path, i + 2));
+    }
+  }
+  return records;
+}
+
+void writeBondsCsv(const World &world, const std::vector<CrackEvaluation> &cracks,
+                   double toughness_Pa_sqrt_m, const std::string &path) {
+  CsvTable table({"bond", "particle", "fragment", "cell_a", "cell_b", "x_m", "y_m", "normal_x",
+                  "normal_y", "F_n_N_per_m", "F_s_N_per_m", "sigma_n_Pa", "tau_Pa", "half_length_m",
+                  "K_I_Pa_sqrt_m", "K_II_Pa_sqrt_m", "theta0_deg", "Ke_over_Kc", "state"});
+  for (const CrackEvaluation &c : cracks) {
+    const Pose pose = world.fragmentPose(c.fragment);
+    const ClusterGeometry &g = world.particle(c.particle).geometry;
+    const BondGeometry &b = g.bonds[c.bond];
+    const Vec2 point = pose.toWorld(b.point_m), normal = pose.rotateToWorld(b.normal);
+    const double width_m = 2.0 * g.cell_radius_m; // Eq. 6: sigma = F / 2r
+    table.row()
+        .add(c.bond)
+        .add(c.particle)
+        .add(c.fragment)
+        .add(b.cell_a)
+        .add(b.cell_b)
+        .add(point.x())
+        .add(point.y())
+        .add(normal.x())
+        .add(normal.y())
+        .add(c.normal_stress_Pa * width_m)
+        .add(c.shear_stress_Pa * width_m)
+        .add(c.normal_stress_Pa)
+        .add(c.shear_stress_Pa)
+        .add(c.half_length_m)
+        .add(c.k.mode_I)
+        .add(c.k.mode_II)
+        .add(c.mts.kink_angle_rad * 180.0 / std::numbers::pi)
+        .add(c.mts.equivalent_Pa_sqrt_m / toughness_Pa_sqrt_m)
+        .add(std::string(toString(c.state)));
+  }
+  table.write(path);
+}
+
+} // namespace rc
