@@ -50,6 +50,9 @@ add_library(rockcreep_engine STATIC
   src/record/snapshot_tables.cpp
   src/analysis/weibull.cpp
   src/analysis/psd.cpp
+  src/analysis/compare.cpp
+  src/analysis/reference.cpp
+  src/analysis/comparison.cpp
 )
 add_library(rockcreep::engine ALIAS rockcreep_engine)
 target_include_directories(rockcreep_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -76,6 +79,9 @@ if(ROCKCREEP_BUILD_TESTS)
     tests/min_energy_test.cpp
     tests/creep_clock_test.cpp
     tests/oedometer_test.cpp
+    tests/compare_test.cpp
+    tests/reference_test.cpp
+    tests/comparison_test.cpp
     tests/psd_test.cpp
   )
   target_link_libraries(rockcreep_tests PRIVATE rockcreep::engine GTest::gtest_main)
@@ -85,6 +91,11 @@ if(ROCKCREEP_BUILD_TESTS)
   add_dependencies(rockcreep_tests rockcreep)
   include(GoogleTest)
   gtest_discover_tests(rockcreep_tests DISCOVERY_TIMEOUT 60)
+  # Figures and VTK read-back: Debian's Python, which has python3-matplotlib.
+  set(ROCKCREEP_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib (plots, tests)")
+  add_test(NAME plot_figures COMMAND ${ROCKCREEP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/plot_test.py)
+  add_test(NAME vtk_readback COMMAND ${ROCKCREEP_PYTHON}
+           ${CMAKE_CURRENT_SOURCE_DIR}/tests/vtk_readback_test.py $<TARGET_FILE:rockcreep>)
 endif()
 
 if(ROCKCREEP_BUILD_BENCH)

@@ -172,7 +172,18 @@ TEST(AnalyzeCli, RecomputesDerivedFiguresFromRawOutputs) {
                    " --set output.vtk=false --quiet"),
             0);
   const std::string summary = slurp(base / "creep" / "summary.json");
+  const std::string sieves = slurp(base / "creep" / "psd_sieves.csv");
+  for (const char *file : {"psd_initial.csv", "psd_final.csv", "psd_sieves.csv"})
+    fs::remove(base / "creep" / file);
   ASSERT_EQ(runCli("analyze " + (base / "creep").string()), 0);
   EXPECT_EQ(slurp(base / "creep" / "summary.json"), summary);
+  EXPECT_EQ(slurp(base / "creep" / "psd_sieves.csv"), sieves); // from the fragments.csv tables
+  // Another 2D sieve size, without a rerun; bad options are errors.
+  ASSERT_EQ(runCli("analyze " + (base / "creep").string() + " --set output.sieve_size=min_feret"),
+            0);
+  EXPECT_NE(slurp(base / "creep" / "summary.json").find("\"sieve_size\": \"min_feret\""),
+            std::string::npos);
+  EXPECT_NE(runCli("analyze " + (base / "creep").string() + " --set output.sieve_size=sphere"), 0);
+  EXPECT_NE(runCli("analyze " + (base / "creep").string() + " --set no.such_key=1"), 0);
   EXPECT_NE(runCli("analyze " + (base / "missing").string()), 0);
 }

@@ -1,4 +1,7 @@
 // rockcreep command line: a thin layer over the scenario registry.
+#include "analysis/comparison.h"
+#include "analysis/reference.h"
+#include "cli/plot_script.h"
 #include "scenarios/registry.h"
 
 #include <CLI/CLI.hpp>
@@ -42,6 +45,41 @@ void listScenarios() {
   }
 }
 
+// `rockcreep compare`: the table on stdout, comparison.csv and comparison.json
+// in out_dir, then the figure (plot.py; its failure is only a warning).
+int compareCommand(const std::string &run_or_set, const std::string &reference_file,
+                   std::string out_dir, bool figure) {
+  const rc::Reference reference = rc::readReference(reference_file);
+  const rc::Comparison comparison = rc::compareWithReference(run_or_set, reference);
+  for (const std::string &warning : comparison.warnings)
+    std::fprintf(stderr, "rockcreep: warning: %s\n", warning.c_str());
+  if (out_dir.empty()) out_dir = (std::filesystem::path(run_or_set) / "comparison").string();
+  rc::writeComparison(comparison, out_dir);
+  fmt::print("{}", rc::comparisonText(comparison));
+  std::fprintf(stderr, "rockcreep: comparison written to %s\n", out_dir.c_str());
+  if (!figure) return 0;
+  std::string problem;
+  const int status = rc::runPlotScript({out_dir}, problem);
+  if (status != 0)
+    std::fprintf(stderr, "rockcreep: warning: no comparison figure: %s\n",
+                 status < 0 ? problem.c_str()
+                            : fmt::format("plot.py exited with status {}", status).c_str());
+  return 0;
+}
+
+// `rockcreep plot`: scripts/plot.py with the same arguments; its exit status.
+int plotCommand(const std::vector<std::string> &paths, const std::string &out_dir) {
+  std::vector<std::string> args = paths;
+  if (!out_dir.empty()) args.insert(args.end(), {"--out", out_dir});
+  std::string problem;
+  const int status = rc::runPlotScript(args, problem);
+  if (status < 0) {
+    std::fprintf(stderr, "rockcreep: error: %s\n", problem.c_str());
+    return 2;
+  }
+  return status;
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
@@ -66,6 +104,28 @@ int main(int argc, char **argv) {
       app.add_subcommand("analyze", "recompute the derived figures of a finished run");
   std::string run_dir;
   analyze->add_option("run_dir", run_dir, "run directory")->required();
+  std::vector<std::string> analysis_options;
+  analyze->add_option("--set", analysis_options,
+                      "analysis option for this analysis, e.g. output.sieve_size=min_feret");
+
+  CLI::App *compare = app.add_subcommand(
+      "compare", "compare a run or a set of runs with reference results (a TOML file)");
+  std::string compare_runs, compare_reference, compare_out;
+  compare->add_option("run_dir_or_set", compare_runs, "run directory, or a directory of runs")
+      ->required();
+  compare
+      ->add_option("reference", compare_reference,
+                   "reference TOML (data/paper_results.toml, or see "
+                   "data/example_reference.toml)")
+      ->required();
+  compare->add_option("--out", compare_out, "output directory (default RUN_DIR_OR_SET/comparison)");
+  bool compare_no_figure = false;
+  compare->add_flag("--no-figure", compare_no_figure, "do not run scripts/plot.py afterwards");
+  CLI::App *plot = app.add_subcommand("plot", "make figures with scripts/plot.py");
+  std::vector<std::string> plot_paths;
+  std::string plot_out;
+  plot->add_option("paths", plot_paths, "run, set or comparison directories")->required();
+  plot->add_option("--out", plot_out, "figure directory");
 
   try {
     app.parse(argc, argv);
@@ -77,9 +137,12 @@ int main(int argc, char **argv) {
     listScenarios();
     return 0;
   }
+  if (app.got_subcommand("plot")) return plotCommand(plot_paths, plot_out);
   try {
+    if (app.got_subcommand("compare"))
+      return compareCommand(compare_runs, compare_reference, compare_out, !compare_no_figure);
     if (app.got_subcommand("analyze")) {
-      rc::analyzeRun(run_dir);
+      rc::analyzeRun(run_dir, analysis_options);
       std::fprintf(stderr, "rockcreep: analysis updated in %s\n", run_dir.c_str());
       return 0;
     }

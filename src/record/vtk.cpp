@@ -63,7 +63,7 @@ void writePolyData(const PolyData &data, bool lines, const std::string &path) {
 
 void writeFragmentsVtp(const World &world, const std::string &path) {
   PolyData data;
-  std::vector<double> fragment_ids, particle_ids, cell_ids;
+  std::vector<double> fragment_ids, particle_ids, cell_ids, fragment_cells;
   for (int id : world.aliveFragments()) {
     const Fragment &fragment = world.fragments()[id];
     const ClusterGeometry &geometry = world.particle(fragment.particle).geometry;
@@ -76,10 +76,13 @@ void writeFragmentsVtp(const World &world, const std::string &path) {
       fragment_ids.push_back(id);
       particle_ids.push_back(fragment.particle);
       cell_ids.push_back(cell);
+      fragment_cells.push_back(double(fragment.cells.size()));
     }
   }
-  data.arrays = {
-      {"fragment_id", fragment_ids}, {"particle_id", particle_ids}, {"cell_id", cell_ids}};
+  data.arrays = {{"fragment_id", fragment_ids},
+                 {"particle_id", particle_ids},
+                 {"cell_id", cell_ids},
+                 {"fragment_cells", fragment_cells}};
   writePolyData(data, false, path);
 }
 

@@ -9,7 +9,8 @@
 namespace rc {
 
 /// Writes every alive fragment of the world: one polygon per cell (disk cells
-/// as 16-gons) with fragment, particle and cell ids as cell data.
+/// as 16-gons) with fragment, particle and cell ids and the fragment's cell
+/// count (fragment_cells) as cell data.
 void writeFragmentsVtp(const World &world, const std::string &path);
 
 /// A segment with one value per named array (bonds, contact force chains).

@@ -1,0 +1,201 @@
+// `rockcreep compare` end to end: a tiny crushing batch against the paper and
+// against a reference of strengths, and synthetic oedometer runs written here
+// against a reference with known curves.
+#include "analysis/weibull.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path &path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+nlohmann::json readJson(const fs::path &path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+void write(const fs::path &path, const std::string &text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path) << text;
+}
+
+int runCli(const std::string &arguments) {
+  const std::string command =
+      std::string(ROCKCREEP_CLI) + " " + arguments + " >/dev/null 2>/dev/null";
+  return WEXITSTATUS(std::system(command.c_str()));
+}
+
+std::string sourceFile(const std::string &name) {
+  return std::string(ROCKCREEP_SOURCE_DIR) + "/" + name;
+}
+
+// Rows of comparison.json with the given quantity.
+std::vector<nlohmann::json> rows(const nlohmann::json &comparison, const std::string &quantity) {
+  std::vector<nlohmann::json> out;
+  for (const nlohmann::json &row : comparison.at("rows"))
+    if (row.at("quantity") == quantity) out.push_back(row);
+  return out;
+}
+
+// An oedometer run directory with the files `compare` reads.
+void writeOedometerRun(const fs::path &dir, double stress_Pa, double lambda_t,
+                       const std::string &status = "complete") {
+  write(dir / "manifest.json", nlohmann::json{{"kind", "oedometer_creep"},
+                                              {"status", status},
+                                              {"parameters", {{"test.stress_Pa", stress_Pa}}}}
+                                   .dump());
+  write(dir / "summary.json", nlohmann::json{{"lambda_t", lambda_t}}.dump());
+  // Two loading rows (creep strain counts from 0.02), then the creep events.
+  write(dir / "creep.csv", "time_s,steps,axial_strain,porosity,kind\n"
+                           "0,10,0.01,0.3,loading\n"
+                           "0,20,0.02,0.3,loading\n"
+                           "0,30,0.021,0.3,critical\n"
+                           "10,40,0.022,0.3,subcritical\n"
+                           "1000,50,0.023,0.3,subcritical\n"
+                           "10000,50,0.023,0.3,end\n");
+  write(dir / "psd_initial.csv", "size_m,percent_passing\n0.005,0\n0.04,100\n");
+  write(dir / "psd_final.csv", "size_m,percent_passing\n0.005,0\n0.01,20\n0.02,55\n0.04,100\n");
+}
+
+} // namespace
+
+TEST(CompareCli, CrushingBatchAgainstThePaperAndAgainstStrengths) {
+  const fs::path base = fs::temp_directory_path() / "rockcreep_compare_crush";
+  fs::remove_all(base);
+  const fs::path run = base / "crush";
+  ASSERT_EQ(runCli("run " + sourceFile("scenarios/single_particle_crush.toml") + " --out " +
+                   run.string() +
+                   " --set test.particles=6 --set output.vtk=false --set output.curves=false "
+                   "--quiet"),
+            0);
+  const double m = readJson(run / "weibull.json").at("m").get<double>();
+
+  // Against the paper: m = 5.7 for A = 0.5, s = 0.1 (the scenario's values).
+  // The figure script runs too; whether it works does not matter here.
+  ASSERT_EQ(runCli("compare " + run.string() + " " + sourceFile("data/paper_results.toml")), 0);
+  EXPECT_TRUE(fs::exists(run / "comparison" / "comparison.csv"));
+  const nlohmann::json paper = readJson(run / "comparison" / "comparison.json");
+  ASSERT_EQ(paper.at("runs").size(), 1u);
+  const auto m_rows = rows(paper, "weibull_m");
+  ASSERT_EQ(m_rows.size(), 1u); // the A = 0.1, s = 0.05 entry does not match
+  EXPECT_EQ(m_rows[0].at("ours").get<double>(), m);
+  EXPECT_EQ(m_rows[0].at("reference").get<double>(), 5.7);
+  EXPECT_NEAR(m_rows[0].at("difference").get<double>(), m - 5.7, 1e-12);
+  EXPECT_NEAR(m_rows[0].at("ratio").get<double>(), m / 5.7, 1e-12);
+  const auto sigma_rows = rows(paper, "weibull_sigma0");
+  ASSERT_EQ(sigma_rows.size(), 1u);
+  EXPECT_TRUE(sigma_rows[0].at("reference").is_null()); // the paper prints none
+
+  // Against strengths: the reference m is their Weibull fit.
+  const std::vector<double> strengths = {2.1e7, 2.6e7, 2.9e7, 3.2e7, 3.4e7, 3.9e7};
+  write(base / "strengths.toml", "format = \"rockcreep-reference\"\nversion = 1\n"
+                                 "source = \"test\"\n[[crushing]]\nlabel = \"mine\"\n"
+                                 "diameter_m = 0.018\n"
+                                 "strength_Pa = [2.1e7, 2.6e7, 2.9e7, 3.2e7, 3.4e7, 3.9e7]\n");
+  ASSERT_EQ(runCli("compare " + run.string() + " " + (base / "strengths.toml").string() +
+                   " --out " + (base / "mine").string() + " --no-figure"),
+            0);
+  EXPECT_TRUE(fs::exists(base / "mine" / "comparison.csv"));
+  const nlohmann::json mine = readJson(base / "mine" / "comparison.json");
+  const rc::WeibullFit fit = rc::fitWeibull(strengths);
+  const auto mine_m = rows(mine, "weibull_m");
+  ASSERT_EQ(mine_m.size(), 1u);
+  EXPECT_EQ(mine_m[0].at("ours").get<double>(), m);
+  EXPECT_NEAR(mine_m[0].at("reference").get<double>(), fit.modulus_m, 1e-12);
+  EXPECT_NEAR(rows(mine, "weibull_sigma0")[0].at("reference").get<double>(), fit.characteristic_Pa,
+              1e-6);
+  const std::string csv = slurp(base / "mine" / "comparison.csv");
+  EXPECT_EQ(csv.rfind("quantity,run,ours,reference,difference,ratio,unit,note\n", 0), 0u);
+}
+
+TEST(CompareCli, SyntheticOedometerRunsAgainstKnownCurves) {
+  const fs::path base = fs::temp_directory_path() / "rockcreep_compare_oedometer";
+  fs::remove_all(base);
+  // Ours at 10 mm passes 20 %, the reference 30 %; at 20 mm 55 % and 50 %:
+  // KS = 0.10 at 10 mm. A second, initial psd with no stress is the only one.
+  write(base / "reference.toml",
+        "format = \"rockcreep-reference\"\nversion = 1\nsource = \"test\"\n"
+        "[[psd]]\nlabel = \"final\"\nstage = \"final\"\nstress_Pa = 1.14e6\n"
+        "size_m = [0.005, 0.01, 0.02, 0.04]\npercent_passing = [0, 30, 50, 100]\n"
+        "[[psd]]\nlabel = \"initial\"\nstage = \"initial\"\n"
+        "size_m = [0.005, 0.04]\npercent_passing = [0, 100]\n"
+        "[[creep_curve]]\nlabel = \"flat\"\nstress_Pa = 1.14e6\n"
+        "time_s = [1, 1e6]\ncreep_strain = [0.001, 0.001]\n"
+        "[[lambda_t]]\nlabel = \"points\"\nstress_Pa = [1.14e6]\nlambda_t = [2e-4]\n"
+        "[[lambda_t_fit]]\nlabel = \"law\"\na = 3e-4\nb = 1.6\n");
+  const fs::path run = base / "single";
+  writeOedometerRun(run, 1.14e6, 3e-4);
+  ASSERT_EQ(
+      runCli("compare " + run.string() + " " + (base / "reference.toml").string() + " --no-figure"),
+      0);
+  const nlohmann::json c = readJson(run / "comparison" / "comparison.json");
+  const auto ks = rows(c, "psd_final_ks");
+  ASSERT_EQ(ks.size(), 1u);
+  EXPECT_NEAR(ks[0].at("difference").get<double>(), 0.10, 1e-12);
+  EXPECT_TRUE(ks[0].at("ours").is_null());
+  // Area: three segments of log10(2) decades: 0 -> -10 %, -10 -> +5 % (crossing), +5 -> 0 %.
+  const double w = std::log10(2.0);
+  const double area = 0.5 * 0.1 * w + (0.1 * 0.1 + 0.05 * 0.05) / (2 * 0.15) * w + 0.5 * 0.05 * w;
+  EXPECT_NEAR(rows(c, "psd_final_area_decades")[0].at("difference").get<double>(), area, 1e-12);
+  const auto initial = rows(c, "psd_initial_ks");
+  ASSERT_EQ(initial.size(), 1u);
+  EXPECT_EQ(initial[0].at("difference").get<double>(), 0.0);
+  EXPECT_NE(initial[0].at("note").get<std::string>().find("the only one"), std::string::npos);
+
+  // Creep: ours 0.001 / 0.002 / 0.003 on [1, 10) / [10, 1000) / [1000, 1e4] s,
+  // the reference 0.001: the RMS lies between 0.001 and 0.002, over [1, 1e4] s.
+  const auto creep = rows(c, "creep_rms");
+  ASSERT_EQ(creep.size(), 1u);
+  EXPECT_GT(creep[0].at("difference").get<double>(), 0.001);
+  EXPECT_LT(creep[0].at("difference").get<double>(), 0.002);
+  EXPECT_NE(creep[0].at("note").get<std::string>().find("t = 1 to 1e+04 s"), std::string::npos);
+
+  // lambda_t: the [[lambda_t]] point wins over the fit.
+  const auto lambda = rows(c, "lambda_t_ratio");
+  ASSERT_EQ(lambda.size(), 1u);
+  EXPECT_NEAR(lambda[0].at("ratio").get<double>(), 1.5, 1e-12);
+  EXPECT_TRUE(rows(c, "lambda_t_fit_a").empty()); // one stress: no fit
+
+  // A set: two stresses on the reference law, one run still running (skipped).
+  const fs::path set = base / "set";
+  for (double stress : {0.54e6, 1.94e6})
+    writeOedometerRun(set / ("s" + std::to_string(int(stress / 1e4))), stress,
+                      3e-4 * std::pow(stress / 1e6, 1.6));
+  writeOedometerRun(set / "unfinished", 1.14e6, 1.0, "running");
+  ASSERT_EQ(
+      runCli("compare " + set.string() + " " + (base / "reference.toml").string() + " --no-figure"),
+      0);
+  const nlohmann::json s = readJson(set / "comparison" / "comparison.json");
+  EXPECT_EQ(s.at("runs").size(), 2u);
+  const auto a = rows(s, "lambda_t_fit_a"), b = rows(s, "lambda_t_fit_b");
+  ASSERT_EQ(a.size(), 1u); // the [[lambda_t]] table has one stress: no fit of it
+  EXPECT_NEAR(a[0].at("ratio").get<double>(), 1.0, 1e-12);
+  EXPECT_NEAR(b[0].at("difference").get<double>(), 0.0, 1e-12);
+  // No point at 0.54 or 1.94 MPa: lambda_t from the fit, ratio 1.
+  for (const auto &row : rows(s, "lambda_t_ratio"))
+    EXPECT_NEAR(row.at("ratio").get<double>(), 1.0, 1e-12);
+
+  // Errors: exit status 2.
+  EXPECT_EQ(
+      runCli("compare " + (base / "missing").string() + " " + (base / "reference.toml").string()),
+      2);
+  fs::create_directories(base / "empty");
+  EXPECT_EQ(
+      runCli("compare " + (base / "empty").string() + " " + (base / "reference.toml").string()), 2);
+  write(base / "bad.toml", "format = \"rockcreep-reference\"\nversion = 1\n");
+  EXPECT_EQ(runCli("compare " + run.string() + " " + (base / "bad.toml").string()), 2);
+}
