@@ -174,3 +174,16 @@ TEST(Oedometer, SavedSpecimenStartsAnotherStressLevel) {
     EXPECT_NE(std::string(e.what()).find("width"), std::string::npos) << e.what();
   }
 }
+
+TEST(Oedometer, DiskCellVariantRunsTheSameScenario) {
+  // PFC2D-style disk clusters in the same test: the solid area is conserved
+  // through every split and single-disk fragments are one diameter wide.
+  const OedometerDef def = tinySpecimen({"sample.cell_shape=disk", "test.max_events=8"});
+  ASSERT_EQ(def.cell_shape, CellShape::disk);
+  const OedometerResult r = runOedometer(def, 3);
+  ASSERT_GT(r.particles, 10);
+  EXPECT_GT(r.failures.size(), 0u);
+  EXPECT_NEAR(pieceArea(r.fragments_final), r.solid_area_m2, 1e-12 * r.solid_area_m2);
+  for (const FragmentRecord &f : r.fragments_final)
+    if (f.cells == 1) EXPECT_NEAR(f.min_feret_m, f.equivalent_diameter_m, 1e-12);
+}
