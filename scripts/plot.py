@@ -301,48 +301,25 @@ def fit_power_law(sigma_MPa, lambda_t):
 
 
 def lambda_t_fits(document):
-    """The [[lambda_t_fit]] entries of a reference TOML as dicts.
-
-    Accepts the array-of-tables layout (label, a, b, r2 per table) and the
-    older single table with parallel arrays `columns`, `a`, `b`, `r2`.
-    Returns [{"label", "a", "b", "r2"}] with r2 None when absent; entries
-    without a positive a or a numeric b are left out.
+    """The [[lambda_t_fit]] entries of a reference TOML as dicts
+    {"label", "a", "b", "r2"} (r2 None when absent); entries without a
+    positive a or a numeric b are left out.
     """
     if not isinstance(document, dict):
         return []
-    value = document.get("lambda_t_fit")
-    entries = []
-    if isinstance(value, dict) and isinstance(value.get("columns"), list):
-        def column(key):
-            items = value.get(key)
-            return items if isinstance(items, list) else []
-
-        a_values, b_values, r2_values = column("a"), column("b"), column("r2")
-        for i, label in enumerate(value["columns"]):
-            entries.append({
-                "label": str(label),
-                "a": a_values[i] if i < len(a_values) else None,
-                "b": b_values[i] if i < len(b_values) else None,
-                "r2": r2_values[i] if i < len(r2_values) else None})
-    else:
-        for i, table in enumerate(table_list(value)):
-            entries.append({"label": str(table.get("label", f"fit {i + 1}")),
-                            "a": table.get("a"), "b": table.get("b"),
-                            "r2": table.get("r2")})
     fits = []
-    for entry in entries:
-        a, b = number(entry["a"]), number(entry["b"])
+    for i, table in enumerate(table_list(document.get("lambda_t_fit"))):
+        a, b = number(table.get("a")), number(table.get("b"))
         if a is not None and a > 0.0 and b is not None:
-            fits.append({"label": entry["label"], "a": a, "b": b,
-                         "r2": number(entry["r2"])})
+            fits.append({"label": str(table.get("label", f"fit {i + 1}")),
+                         "a": a, "b": b, "r2": number(table.get("r2"))})
     return fits
 
 
 def psd_statistics(summary):
-    """D50 and Cu of the initial and final PSD from summary.json.
+    """D-values and Cu of the initial and final PSD from summary.json.
 
-    Handles psd.initial/final {D50_m, Cu, ...} and the older flat keys
-    psd.D50_initial_m / D50_final_m. Returns ({stage: {key: value}}, measure).
+    Returns ({stage: {key: value}}, sieve size name or None).
     """
     psd = (summary or {}).get("psd")
     stats = {"initial": {}, "final": {}}
@@ -354,10 +331,7 @@ def psd_statistics(summary):
             for key in ("D10_m", "D30_m", "D50_m", "D60_m", "Cu", "Cc"):
                 if number(part.get(key)) is not None:
                     stats[stage][key] = number(part[key])
-        flat = number(psd.get(f"D50_{stage}_m"))
-        if "D50_m" not in stats[stage] and flat is not None:
-            stats[stage]["D50_m"] = flat
-    measure = psd.get("sieve_size", psd.get("size_measure"))
+    measure = psd.get("sieve_size")
     return stats, measure if isinstance(measure, str) else None
 
 
@@ -907,8 +881,6 @@ def load_reference(path):
         found = []
         for i, table in enumerate(table_list(document.get(key))):
             x, y = numbers(table.get(x_key)), numbers(table.get(y_key))
-            if x is None and y is None:
-                continue  # an older descriptive table, not data
             if x is None or y is None or x.size != y.size:
                 note(f"{path}: {key} entry {i + 1} "
                      f"({table.get('label', 'no label')}): {x_key} and "

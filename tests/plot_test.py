@@ -400,19 +400,13 @@ class Helpers(unittest.TestCase):
         self.assertAlmostEqual(b, 2.41918, places=10)
         self.assertAlmostEqual(r2, 1.0, places=12)
 
-    def test_lambda_t_fits_both_layouts(self):
-        new = {"lambda_t_fit": [{"label": "dem_scale_1", "a": 5.31e-5,
-                                 "b": 2.41918, "r2": 0.9},
-                                {"label": "no a", "b": 1.0}]}
-        old = {"lambda_t_fit": {"columns": ["dem_scale_1", "ortega"],
-                                "a": [5.31e-5, 9.8e-5],
-                                "b": [2.41918, 0.86236]}}
-        fits = plot.lambda_t_fits(new)
+    def test_lambda_t_fits(self):
+        document = {"lambda_t_fit": [{"label": "dem_scale_1", "a": 5.31e-5,
+                                      "b": 2.41918, "r2": 0.9},
+                                     {"label": "no a", "b": 1.0}]}
+        fits = plot.lambda_t_fits(document)
         self.assertEqual([f["label"] for f in fits], ["dem_scale_1"])
         self.assertEqual(fits[0]["r2"], 0.9)
-        fits = plot.lambda_t_fits(old)
-        self.assertEqual(fits[1], {"label": "ortega", "a": 9.8e-5,
-                                   "b": 0.86236, "r2": None})
         self.assertEqual(plot.lambda_t_fits({}), [])
         self.assertEqual(plot.lambda_t_fits({"lambda_t_fit": "text"}), [])
 
@@ -421,16 +415,13 @@ class Helpers(unittest.TestCase):
         self.assertIsNotNone(fit)
         self.assertEqual(fit["label"], "dem_scale_1")
 
-    def test_psd_statistics_both_layouts(self):
+    def test_psd_statistics(self):
         stats, measure = plot.psd_statistics({"psd": {
             "sieve_size": "min_feret", "initial": {"D50_m": 0.007, "Cu": 2},
             "final": {"D50_m": 0.006, "Cu": None}}})
         self.assertEqual(measure, "min_feret")
         self.assertEqual(stats["initial"], {"D50_m": 0.007, "Cu": 2.0})
         self.assertEqual(stats["final"], {"D50_m": 0.006})
-        stats, _ = plot.psd_statistics({"psd": {"D50_initial_m": 0.005,
-                                                "D50_final_m": 0.004}})
-        self.assertEqual(stats["final"], {"D50_m": 0.004})
         self.assertEqual(plot.psd_statistics(None)[0]["initial"], {})
 
     def test_read_csv_errors_name_the_file(self):
