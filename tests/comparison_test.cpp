@@ -199,3 +199,35 @@ TEST(CompareCli, SyntheticOedometerRunsAgainstKnownCurves) {
   write(base / "bad.toml", "format = \"rockcreep-reference\"\nversion = 1\n");
   EXPECT_EQ(runCli("compare " + run.string() + " " + (base / "bad.toml").string()), 2);
 }
+
+TEST(CompareCli, RunsAsTheReferenceAgreeWithThemselves) {
+  // A set (or a run) can be the reference, e.g. the same specimen with disk
+  // cells: compared with itself every distance is 0 and every ratio 1, and the
+  // reference it was turned into is a valid reference file.
+  const fs::path base = fs::temp_directory_path() / "rockcreep_compare_runs";
+  fs::remove_all(base);
+  for (double stress : {0.54e6, 1.14e6, 1.94e6})
+    writeOedometerRun(base / "set" / ("s" + std::to_string(int(stress / 1e4))), stress,
+                      2e-4 * std::pow(stress / 1e6, 1.3));
+  ASSERT_EQ(runCli("compare " + (base / "set").string() + " " + (base / "set").string() +
+                   " --out " + (base / "self").string() + " --no-figure"),
+            0);
+  const nlohmann::json c = readJson(base / "self" / "comparison.json");
+  for (const char *distance :
+       {"psd_final_ks", "psd_final_area_decades", "psd_initial_ks", "creep_rms"}) {
+    const auto found = rows(c, distance);
+    ASSERT_FALSE(found.empty()) << distance;
+    for (const auto &row : found) EXPECT_NEAR(row.at("difference").get<double>(), 0.0, 1e-15);
+  }
+  ASSERT_EQ(rows(c, "lambda_t_ratio").size(), 3u); // one [[lambda_t]] point per stress
+  for (const auto &row : rows(c, "lambda_t_ratio")) EXPECT_EQ(row.at("ratio").get<double>(), 1.0);
+  for (const auto &row : rows(c, "lambda_t_fit_b"))
+    EXPECT_NEAR(row.at("difference").get<double>(), 0.0, 1e-12);
+  // The written reference is read back by compare like any other file.
+  ASSERT_TRUE(fs::exists(base / "self" / "reference.toml"));
+  EXPECT_EQ(runCli("compare " + (base / "set").string() + " " +
+                   (base / "self" / "reference.toml").string() + " --no-figure --out " +
+                   (base / "again").string()),
+            0);
+  EXPECT_EQ(slurp(base / "again" / "comparison.csv").size() > 0, true);
+}

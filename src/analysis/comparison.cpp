@@ -523,6 +523,66 @@ std::vector<std::string> findRunDirectories(const std::string &run_or_set,
   return runs;
 }
 
+Reference referenceFromRuns(const std::string &run_or_set, std::vector<std::string> &warnings) {
+  Reference ref;
+  ref.path = absolutePath(run_or_set);
+  ref.source = "rockcreep runs in " + ref.path;
+  ReferenceLambdaT lambda;
+  lambda.label = fs::path(ref.path).filename().string();
+  for (const std::string &dir : findRunDirectories(run_or_set, warnings)) {
+    const std::string label = fs::path(absolutePath(dir)).filename().string();
+    const nlohmann::json manifest = readJsonFile((fs::path(dir) / "manifest.json").string());
+    if (manifest.value("kind", "") == "single_particle_crush") {
+      const CsvData table = readCsv((fs::path(dir) / "crush_results.csv").string());
+      const int d_col = table.column("diameter_m"), s_col = table.column("strength_Pa");
+      std::map<double, std::vector<double>> strengths;
+      for (std::size_t i = 0; i < table.rows.size(); ++i)
+        if (cell(table, i, s_col) > 0.0) // 0: the particle never cracked
+          strengths[cell(table, i, d_col)].push_back(cell(table, i, s_col));
+      for (const auto &[diameter, values] : strengths)
+        ref.crushing.push_back({label, diameter, parameter(manifest, "crack.A"),
+                                parameter(manifest, "crack.s"), values, std::nullopt, std::nullopt,
+                                0});
+      continue;
+    }
+    const double stress = parameter(manifest, "test.stress_Pa").value_or(0.0);
+    for (const char *stage : {"initial", "final"})
+      if (const std::optional<PsdCurve> curve =
+              readOurPsd(fs::path(dir) / fmt::format("psd_{}.csv", stage)))
+        ref.psd.push_back({label, stage, stress, curve->size_m, curve->percent_passing, 0});
+    if (const std::optional<OurCreep> creep = readOurCreep(fs::path(dir) / "creep.csv")) {
+      // A reference curve is linear in ln t between its points: the steps
+      // become the last value at each event time, held until just before the next.
+      ReferenceCreepCurve curve{label, stress, {}, {}, 0};
+      for (std::size_t i = 0; i < creep->steps.time_s.size(); ++i) {
+        const double t = creep->steps.time_s[i], strain = creep->steps.creep_strain[i];
+        if (!curve.time_s.empty() && t == curve.time_s.back()) {
+          curve.creep_strain.back() = strain;
+          continue;
+        }
+        const double held_until = t * (1.0 - 1e-12);
+        if (!curve.time_s.empty() && held_until > curve.time_s.back()) {
+          curve.time_s.push_back(held_until);
+          curve.creep_strain.push_back(curve.creep_strain.back());
+        }
+        curve.time_s.push_back(t);
+        curve.creep_strain.push_back(strain);
+      }
+      ref.creep_curves.push_back(std::move(curve));
+    }
+    const fs::path summary = fs::path(dir) / "summary.json";
+    if (fs::exists(summary))
+      if (const std::optional<double> value =
+              jsonNumber(readJsonFile(summary.string()), "lambda_t");
+          value && *value > 0.0) {
+        lambda.stress_Pa.push_back(stress);
+        lambda.lambda_t.push_back(*value);
+      }
+  }
+  if (!lambda.stress_Pa.empty()) ref.lambda_t.push_back(lambda);
+  return ref;
+}
+
 Comparison compareWithReference(const std::string &run_or_set, const Reference &reference) {
   Comparison out;
   out.run_or_set = run_or_set;

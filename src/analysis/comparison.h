@@ -53,6 +53,11 @@ struct Comparison {
 std::vector<std::string> findRunDirectories(const std::string &run_or_set,
                                             std::vector<std::string> &warnings);
 
+/// Another run or set as the reference (e.g. the same specimen with disk
+/// cells): its PSD curves, creep curves (its steps, as points), lambda_t by
+/// stress and crushing strengths.
+Reference referenceFromRuns(const std::string &run_or_set, std::vector<std::string> &warnings);
+
 /// Builds the comparison. Throws ScenarioError for unreadable run files.
 Comparison compareWithReference(const std::string &run_or_set, const Reference &reference);
 

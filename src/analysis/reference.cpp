@@ -1,6 +1,7 @@
 // Reading and validating a reference-result TOML file.
 #include "analysis/reference.h"
 
+#include "record/files.h"
 #include "scenarios/params.h"
 
 #include <fmt/format.h>
@@ -309,6 +310,63 @@ Reference readReference(const std::string &path) {
   std::stringstream text;
   text << in.rdbuf();
   return parseReference(text.str(), path);
+}
+
+namespace {
+
+toml::array numberArray(const std::vector<double> &values) {
+  toml::array array;
+  for (double v : values) array.push_back(v);
+  return array;
+}
+
+void insertOptional(toml::table &table, const char *key, const std::optional<double> &value) {
+  if (value) table.insert(key, *value);
+}
+
+} // namespace
+
+void writeReference(const Reference &reference, const std::string &path) {
+  toml::table root{{"format", kFormat}, {"version", kVersion}, {"source", reference.source}};
+  toml::array psd, creep, crushing, lambda, fits;
+  for (const ReferencePsd &p : reference.psd) {
+    toml::table t{{"label", p.label},
+                  {"stage", p.stage},
+                  {"size_m", numberArray(p.size_m)},
+                  {"percent_passing", numberArray(p.percent_passing)}};
+    insertOptional(t, "stress_Pa", p.stress_Pa);
+    psd.push_back(std::move(t));
+  }
+  for (const ReferenceCreepCurve &c : reference.creep_curves)
+    creep.push_back(toml::table{{"label", c.label},
+                                {"stress_Pa", c.stress_Pa},
+                                {"time_s", numberArray(c.time_s)},
+                                {"creep_strain", numberArray(c.creep_strain)}});
+  for (const ReferenceCrushing &c : reference.crushing) {
+    toml::table t{{"label", c.label}, {"diameter_m", c.diameter_m}};
+    insertOptional(t, "A", c.A);
+    insertOptional(t, "s", c.s);
+    if (!c.strength_Pa.empty()) t.insert("strength_Pa", numberArray(c.strength_Pa));
+    insertOptional(t, "weibull_m", c.weibull_m);
+    insertOptional(t, "sigma0_Pa", c.sigma0_Pa);
+    crushing.push_back(std::move(t));
+  }
+  for (const ReferenceLambdaT &l : reference.lambda_t)
+    lambda.push_back(toml::table{{"label", l.label},
+                                 {"stress_Pa", numberArray(l.stress_Pa)},
+                                 {"lambda_t", numberArray(l.lambda_t)}});
+  for (const ReferenceLambdaTFit &f : reference.lambda_t_fits) {
+    toml::table t{{"label", f.label}, {"a", f.a}, {"b", f.b}};
+    insertOptional(t, "r2", f.r2);
+    fits.push_back(std::move(t));
+  }
+  for (auto &[key, array] :
+       {std::pair{"psd", &psd}, std::pair{"creep_curve", &creep}, std::pair{"crushing", &crushing},
+        std::pair{"lambda_t", &lambda}, std::pair{"lambda_t_fit", &fits}})
+    if (!array->empty()) root.insert(key, *array);
+  std::ostringstream text;
+  text << "# Written by rockcreep (format: data/example_reference.toml).\n" << root << "\n";
+  writeFileAtomic(path, text.str());
 }
 
 } // namespace rc

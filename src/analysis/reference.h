@@ -81,6 +81,10 @@ struct Reference {
 /// ("file:line: key: expected ...").
 Reference readReference(const std::string &path);
 
+/// Writes a reference in this format (e.g. runs turned into a reference, for
+/// `rockcreep compare` against another run or for sharing), atomically.
+void writeReference(const Reference &reference, const std::string &path);
+
 /// The same from text; path is only used in messages.
 Reference parseReference(const std::string &text, const std::string &path);
 

@@ -49,11 +49,23 @@ void listScenarios() {
 // in out_dir, then the figure (plot.py; its failure is only a warning).
 int compareCommand(const std::string &run_or_set, const std::string &reference_file,
                    std::string out_dir, bool figure) {
-  const rc::Reference reference = rc::readReference(reference_file);
-  const rc::Comparison comparison = rc::compareWithReference(run_or_set, reference);
+  if (out_dir.empty()) out_dir = (std::filesystem::path(run_or_set) / "comparison").string();
+  // A run or a set as the reference (e.g. the same specimen with disk cells):
+  // turned into a reference file in out_dir, which the figure reads.
+  std::vector<std::string> warnings;
+  rc::Reference reference;
+  if (std::filesystem::is_directory(reference_file)) {
+    reference = rc::referenceFromRuns(reference_file, warnings);
+    std::filesystem::create_directories(out_dir);
+    reference.path = (std::filesystem::path(out_dir) / "reference.toml").string();
+    rc::writeReference(reference, reference.path);
+  } else {
+    reference = rc::readReference(reference_file);
+  }
+  rc::Comparison comparison = rc::compareWithReference(run_or_set, reference);
+  comparison.warnings.insert(comparison.warnings.begin(), warnings.begin(), warnings.end());
   for (const std::string &warning : comparison.warnings)
     std::fprintf(stderr, "rockcreep: warning: %s\n", warning.c_str());
-  if (out_dir.empty()) out_dir = (std::filesystem::path(run_or_set) / "comparison").string();
   rc::writeComparison(comparison, out_dir);
   fmt::print("{}", rc::comparisonText(comparison));
   std::fprintf(stderr, "rockcreep: comparison written to %s\n", out_dir.c_str());
