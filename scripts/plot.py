@@ -316,6 +316,34 @@ def lambda_t_fits(document):
     return fits
 
 
+def size_law_fits(document, d_max_m):
+    """The [[lambda_t_size_law]] entries (Eq. 16) of a reference TOML
+    evaluated at a maximum particle size d_max_m, as Eq. 15 fits."""
+    if not isinstance(document, dict) or not d_max_m:
+        return []
+    fits = []
+    for table in table_list(document.get("lambda_t_size_law")):
+        values = [number(table.get(key)) for key in
+                  ("a_coefficient", "a_exponent", "b_slope", "b_intercept",
+                   "size_unit_m")]
+        if any(v is None for v in values) or values[4] <= 0.0:
+            continue
+        c, e, k, b0, unit = values
+        size = d_max_m / unit
+        fits.append({"label": f"{table.get('label', 'size law')} at "
+                              f"d_max = {d_max_m * 1e3:g} mm",
+                     "a": c * size ** e, "b": k * math.log(size) + b0,
+                     "r2": None})
+    return fits
+
+
+def common_d_max(run_dirs):
+    """grading_max_size_m shared by the runs' summaries, else None."""
+    sizes = {number((read_summary(d) or {}).get("grading_max_size_m"))
+             for d in run_dirs}
+    return sizes.pop() if len(sizes) == 1 else None
+
+
 def psd_statistics(summary):
     """D-values and Cu of the initial and final PSD from summary.json.
 
@@ -443,7 +471,7 @@ def figure_creep_strain(run_dir, manifest, summary, out_dir):
                  f"{100 * table['instantaneous_strain']:.4g} %",
                  fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
+    ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return save(fig, out_dir, "creep_strain")
 
@@ -534,7 +562,7 @@ def figure_grading(run_dir, manifest, summary, out_dir):
         title += f"\nsize measure: {measure}"
     ax.set_title(title, fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
+    ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return save(fig, out_dir, "grading")
 
@@ -635,7 +663,7 @@ def figure_force_displacement(run_dir, results, out_dir):
                  f"{len(files)} particles", fontsize=10)
     ax.grid(True, alpha=0.3)
     if labelled or crack_labelled:
-        ax.legend(fontsize=8, loc="upper left")
+        ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return save(fig, out_dir, "force_displacement")
 
@@ -767,22 +795,23 @@ def collect_lambda_t(run_dirs):
     return sorted(points, key=lambda point: point[0])
 
 
-def paper_fit():
-    """The paper's Eq. 15 fit for DEM scale 1, or None (noted)."""
+def paper_fit(d_max_m=None):
+    """The paper's Eq. 15 fits: DEM scale 1 (Table 2) and, given the runs'
+    d_max, Eq. 16 there; [] (noted) if the file is missing."""
     if not PAPER_RESULTS.exists():
         note(f"{PAPER_RESULTS}: not found, no paper line")
-        return None
+        return []
     try:
         document = read_toml(PAPER_RESULTS)
     except PlotError as error:
         # The file is optional here: a broken copy must not stop the figure.
         note(f"{error}; no paper line")
-        return None
-    for fit in lambda_t_fits(document):
-        if fit["label"] == PAPER_FIT_LABEL:
-            return fit
-    note(f"{PAPER_RESULTS}: no lambda_t_fit labelled {PAPER_FIT_LABEL}")
-    return None
+        return []
+    fits = [fit for fit in lambda_t_fits(document)
+            if fit["label"] == PAPER_FIT_LABEL]
+    if not fits:
+        note(f"{PAPER_RESULTS}: no lambda_t_fit labelled {PAPER_FIT_LABEL}")
+    return fits + size_law_fits(document, d_max_m)
 
 
 def draw_power_fit(ax, fit, sigma_range, label, **style):
@@ -818,12 +847,12 @@ def figure_lambda_t_stress(run_dirs, out_dir):
         return []
     fig, ax = plt.subplots(figsize=(7, 4.8))
     low, high = draw_lambda_t_stress(ax, points)
-    fit = paper_fit()
-    if fit is not None:
+    d_max_m = common_d_max([run_dir for _, _, run_dir in points])
+    for fit, style in zip(paper_fit(d_max_m), ["--", ":"]):
         draw_power_fit(ax, fit, (min(low, 0.5) * 0.9, max(high, 2.0) * 1.1),
                        fit_label(f"paper ({fit['label']})", fit["a"],
                                  fit["b"], fit["r2"]),
-                       color="k", ls="--", lw=1.0)
+                       color="k", ls=style, lw=1.0)
     ax.set_xscale("log")
     ax.set_yscale("log")
     plain_log_ticks(ax.xaxis)
@@ -832,7 +861,7 @@ def figure_lambda_t_stress(run_dirs, out_dir):
     ax.set_title(f"Long-term compressibility index, {len(points)} runs",
                  fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
+    ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return save(fig, out_dir, "lambda_t_stress")
 
@@ -896,7 +925,8 @@ def load_reference(path):
             "psd": entries("psd", "size_m", "percent_passing"),
             "creep_curve": entries("creep_curve", "time_s", "creep_strain"),
             "lambda_t": entries("lambda_t", "stress_Pa", "lambda_t"),
-            "lambda_t_fit": lambda_t_fits(document)}
+            "lambda_t_fit": lambda_t_fits(document),
+            "document": document}
 
 
 def no_data(ax, text="no reference data"):
@@ -976,13 +1006,15 @@ def comparison_lambda_t(ax, runs, reference):
             high = max(high, entry["stress_Pa"][keep].max() / 1e6)
     styles = ["--", ":", "-."]
     colors = plt.get_cmap("Dark2")
-    for i, fit in enumerate(reference["lambda_t_fit"]):
+    fits = reference["lambda_t_fit"] + size_law_fits(
+        reference["document"], common_d_max(oedometer))
+    for i, fit in enumerate(fits):
         draw_power_fit(ax, fit, (low * 0.9, high * 1.1),
                        fit_label(f"ref: {fit['label']}", fit["a"], fit["b"],
                                  fit["r2"]),
                        color=colors(i % 8), ls=styles[i % len(styles)],
                        lw=1.0)
-    has_reference = reference["lambda_t"] or reference["lambda_t_fit"]
+    has_reference = reference["lambda_t"] or fits
     if not has_reference:
         no_data(ax)
     if points or has_reference:

@@ -58,7 +58,8 @@ void writeOedometerRun(const fs::path &dir, double stress_Pa, double lambda_t,
                                               {"status", status},
                                               {"parameters", {{"test.stress_Pa", stress_Pa}}}}
                                    .dump());
-  write(dir / "summary.json", nlohmann::json{{"lambda_t", lambda_t}}.dump());
+  write(dir / "summary.json",
+        nlohmann::json{{"lambda_t", lambda_t}, {"grading_max_size_m", 0.04}}.dump());
   // Two loading rows (creep strain counts from 0.02), then the creep events.
   write(dir / "creep.csv", "time_s,steps,axial_strain,porosity,kind\n"
                            "0,10,0.01,0.3,loading\n"
@@ -230,4 +231,23 @@ TEST(CompareCli, RunsAsTheReferenceAgreeWithThemselves) {
                    (base / "again").string()),
             0);
   EXPECT_EQ(slurp(base / "again" / "comparison.csv").size() > 0, true);
+}
+
+TEST(CompareCli, PaperSizeLawAtTheRunsMaximumSize) {
+  // Against the paper: lambda_t_ratio rows for the eight Table 2 fits and for
+  // Eq. 16 evaluated at the run's d_max (40 mm here).
+  const fs::path base = fs::temp_directory_path() / "rockcreep_compare_eq16";
+  fs::remove_all(base);
+  writeOedometerRun(base / "run", 1.14e6, 3e-4);
+  ASSERT_EQ(runCli("compare " + (base / "run").string() + " " +
+                   sourceFile("data/paper_results.toml") + " --no-figure"),
+            0);
+  const nlohmann::json c = readJson(base / "run" / "comparison" / "comparison.json");
+  const auto ratios = rows(c, "lambda_t_ratio");
+  ASSERT_EQ(ratios.size(), 9u);
+  const double a = 8.192e-7 * std::pow(40.0, 1.1794), b = -0.875 * std::log(40.0) + 5.56;
+  const nlohmann::json &eq16 = ratios.back();
+  EXPECT_NE(eq16.at("note").get<std::string>().find("eq16 at d_max = 40 mm"), std::string::npos);
+  EXPECT_NEAR(eq16.at("reference").get<double>(), a * std::pow(1.14, b), 1e-15);
+  EXPECT_NEAR(eq16.at("ratio").get<double>(), 3e-4 / (a * std::pow(1.14, b)), 1e-9);
 }

@@ -411,9 +411,15 @@ class Helpers(unittest.TestCase):
         self.assertEqual(plot.lambda_t_fits({"lambda_t_fit": "text"}), [])
 
     def test_repository_paper_fit(self):
-        fit = plot.paper_fit()
-        self.assertIsNotNone(fit)
-        self.assertEqual(fit["label"], "dem_scale_1")
+        fits = plot.paper_fit()
+        self.assertEqual([f["label"] for f in fits], ["dem_scale_1"])
+        # With the runs' d_max, Eq. 16 there as well.
+        fits = plot.paper_fit(0.040)
+        self.assertEqual(fits[1]["label"], "eq16 at d_max = 40 mm")
+        self.assertAlmostEqual(fits[1]["a"], 8.192e-7 * 40 ** 1.1794,
+                               delta=1e-18)
+        self.assertAlmostEqual(fits[1]["b"], -0.875 * math.log(40) + 5.56,
+                               places=12)
 
     def test_psd_statistics(self):
         stats, measure = plot.psd_statistics({"psd": {

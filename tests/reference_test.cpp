@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 
@@ -74,6 +76,14 @@ TEST(Reference, ReadsThePaperResults) {
   EXPECT_TRUE(ref.psd.empty());
   EXPECT_TRUE(ref.creep_curves.empty());
   EXPECT_TRUE(ref.lambda_t.empty());
+
+  // Eq. 16 at the scale-1 d_max of 40 mm: a = 8.192e-7 40^1.1794, b = -0.875 ln 40 + 5.56
+  // (6.4e-5 and 2.33, near Table 2's scale-1 fit 5.31e-5 and 2.42).
+  ASSERT_EQ(ref.size_laws.size(), 1u);
+  const ReferenceLambdaTFit at40 = ref.size_laws[0].at(0.040);
+  EXPECT_NEAR(at40.a, 8.192e-7 * std::pow(40.0, 1.1794), 1e-18);
+  EXPECT_NEAR(at40.b, -0.875 * std::log(40.0) + 5.56, 1e-12);
+  EXPECT_EQ(at40.label, "eq16 at d_max = 40 mm");
 }
 
 TEST(Reference, ReadsTheExampleWithEverySection) {
@@ -93,6 +103,27 @@ TEST(Reference, ReadsTheExampleWithEverySection) {
   EXPECT_EQ(ref.lambda_t[0].stress_Pa.size(), 3u);
   ASSERT_EQ(ref.lambda_t_fits.size(), 1u);
   EXPECT_EQ(ref.lambda_t_fits[0].b, 1.6);
+  ASSERT_EQ(ref.size_laws.size(), 1u);
+  EXPECT_EQ(ref.size_laws[0].size_unit_m, 1e-3);
+}
+
+TEST(Reference, WrittenReferenceReadsBackTheSame) {
+  const Reference example = readReference(dataFile("example_reference.toml"));
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "rockcreep_written_reference.toml").string();
+  writeReference(example, path);
+  const Reference back = readReference(path);
+  EXPECT_EQ(back.source, example.source);
+  ASSERT_EQ(back.psd.size(), example.psd.size());
+  EXPECT_EQ(back.psd[1].percent_passing, example.psd[1].percent_passing);
+  EXPECT_EQ(back.psd[1].stress_Pa, example.psd[1].stress_Pa);
+  EXPECT_EQ(back.creep_curves[0].creep_strain, example.creep_curves[0].creep_strain);
+  EXPECT_EQ(back.crushing[0].strength_Pa, example.crushing[0].strength_Pa);
+  EXPECT_EQ(back.crushing[1].sigma0_Pa, example.crushing[1].sigma0_Pa);
+  EXPECT_EQ(back.lambda_t[0].lambda_t, example.lambda_t[0].lambda_t);
+  EXPECT_EQ(back.lambda_t_fits[0].r2, example.lambda_t_fits[0].r2);
+  EXPECT_EQ(back.size_laws[0].b_intercept, example.size_laws[0].b_intercept);
+  std::filesystem::remove(path);
 }
 
 TEST(Reference, ErrorsNameFileLineAndKey) {

@@ -263,10 +263,19 @@ void lambdaRows(const std::string &run, double stress_Pa, std::optional<double> 
 struct LambdaPoint {
   double stress_Pa = 0.0;
   std::optional<double> lambda_t;
+  std::optional<double> d_max_m; ///< of the run's grading
 };
 
+// The reference's Eq. 16 size laws evaluated at d_max join its Eq. 15 fits.
+Reference withSizeLaws(const Reference &ref, std::optional<double> d_max_m) {
+  Reference out = ref;
+  if (d_max_m)
+    for (const ReferenceSizeLaw &law : ref.size_laws) out.lambda_t_fits.push_back(law.at(*d_max_m));
+  return out;
+}
+
 LambdaPoint oedometerRows(const std::string &run, const fs::path &dir,
-                          const nlohmann::json &manifest, const Reference &ref,
+                          const nlohmann::json &manifest, const Reference &given_ref,
                           std::vector<ComparisonRow> &rows) {
   const std::optional<double> stress = parameter(manifest, "test.stress_Pa");
   if (!stress || !(*stress > 0.0))
@@ -275,12 +284,19 @@ LambdaPoint oedometerRows(const std::string &run, const fs::path &dir,
   LambdaPoint point{*stress, {}};
   std::string lambda_note;
   const fs::path summary_path = dir / "summary.json";
+  std::optional<double> d_max_m;
   if (fs::exists(summary_path)) {
-    point.lambda_t = jsonNumber(readJsonFile(summary_path.string()), "lambda_t");
+    const nlohmann::json summary = readJsonFile(summary_path.string());
+    point.lambda_t = jsonNumber(summary, "lambda_t");
+    d_max_m = jsonNumber(summary, "grading_max_size_m");
+    point.d_max_m = d_max_m;
     if (!point.lambda_t) lambda_note = "our lambda_t is null (no subcritical failure); ";
   } else {
     lambda_note = "no summary.json in the run; ";
   }
+  if (!d_max_m && !given_ref.size_laws.empty())
+    lambda_note += "no grading_max_size_m in summary.json: no size law; ";
+  const Reference ref = withSizeLaws(given_ref, d_max_m);
   psdRows(run, dir, *stress, ref, "final", rows);
   psdRows(run, dir, *stress, ref, "initial", rows);
   creepRows(run, dir, *stress, ref, rows);
@@ -597,7 +613,13 @@ Comparison compareWithReference(const std::string &run_or_set, const Reference &
     else
       crushRows(run, dir, manifest, reference, out.rows);
   }
-  setRows(absolutePath(run_or_set), lambda_points, reference, out.rows);
+  // The size laws apply to a set whose runs share one d_max.
+  std::optional<double> d_max_m;
+  if (!lambda_points.empty() &&
+      std::all_of(lambda_points.begin(), lambda_points.end(),
+                  [&](const LambdaPoint &p) { return p.d_max_m == lambda_points.front().d_max_m; }))
+    d_max_m = lambda_points.front().d_max_m;
+  setRows(absolutePath(run_or_set), lambda_points, withSizeLaws(reference, d_max_m), out.rows);
   return out;
 }
 

@@ -217,6 +217,24 @@ ReferenceLambdaTFit readLambdaTFit(const Entry &e) {
   return r;
 }
 
+ReferenceSizeLaw readSizeLaw(const Entry &e) {
+  ReferenceSizeLaw r;
+  r.line = e.line();
+  r.label = e.text("label", kLabel);
+  r.a_coefficient =
+      *e.number("a_coefficient", "the coefficient of a = c (d_max / unit)^e (> 0)", positive, true);
+  r.a_exponent = *e.number("a_exponent", "the exponent of a = c (d_max / unit)^e (dimensionless)",
+                           anyValue, true);
+  r.b_slope = *e.number("b_slope", "the slope of b = k ln(d_max / unit) + b0 (dimensionless)",
+                        anyValue, true);
+  r.b_intercept =
+      *e.number("b_intercept", "the intercept of b = k ln(d_max / unit) + b0 (dimensionless)",
+                anyValue, true);
+  r.size_unit_m = *e.number("size_unit_m", "the unit of d_max in the law, in m (> 0; 1e-3 for mm)",
+                            positive, true);
+  return r;
+}
+
 toml::table parseText(const std::string &text, const std::string &path) {
   try {
     return toml::parse(text, path);
@@ -275,8 +293,8 @@ Reference parseReference(const std::string &text, const std::string &path) {
          "expected a non-empty string saying where the numbers come from");
   ref.source = *source_text;
 
-  static const std::set<std::string> sections = {"psd", "creep_curve", "crushing", "lambda_t",
-                                                 "lambda_t_fit"};
+  static const std::set<std::string> sections = {"psd",      "creep_curve",  "crushing",
+                                                 "lambda_t", "lambda_t_fit", "lambda_t_size_law"};
   for (const auto &[key, node] : root) {
     const std::string name(key.str());
     if (name == "format" || name == "version" || name == "source" || sections.count(name)) continue;
@@ -285,7 +303,8 @@ Reference parseReference(const std::string &text, const std::string &path) {
     fail(path, lineOf(node), name,
          node.is_array_of_tables()
              ? "unknown data section (known: [[psd]], [[creep_curve]], [[crushing]], "
-               "[[lambda_t]], [[lambda_t_fit]]; documentation goes in single [tables])"
+               "[[lambda_t]], [[lambda_t_fit]], [[lambda_t_size_law]]; documentation goes in "
+               "single [tables])"
              : "unknown key (top-level keys: format, version, source; documentation goes in a "
                "[table])");
   }
@@ -301,7 +320,17 @@ Reference parseReference(const std::string &text, const std::string &path) {
               ref.lambda_t);
   readSection(path, root, "lambda_t_fit", {"label", "a", "b", "r2"}, readLambdaTFit,
               ref.lambda_t_fits);
+  readSection(path, root, "lambda_t_size_law",
+              {"label", "a_coefficient", "a_exponent", "b_slope", "b_intercept", "size_unit_m"},
+              readSizeLaw, ref.size_laws);
   return ref;
+}
+
+ReferenceLambdaTFit ReferenceSizeLaw::at(double d_max_m) const {
+  const double size = d_max_m / size_unit_m;
+  return {fmt::format("{} at d_max = {:g} mm", label, d_max_m * 1e3),
+          a_coefficient * std::pow(size, a_exponent), b_slope * std::log(size) + b_intercept,
+          std::nullopt, line};
 }
 
 Reference readReference(const std::string &path) {
@@ -360,6 +389,15 @@ void writeReference(const Reference &reference, const std::string &path) {
     insertOptional(t, "r2", f.r2);
     fits.push_back(std::move(t));
   }
+  toml::array laws;
+  for (const ReferenceSizeLaw &l : reference.size_laws)
+    laws.push_back(toml::table{{"label", l.label},
+                               {"a_coefficient", l.a_coefficient},
+                               {"a_exponent", l.a_exponent},
+                               {"b_slope", l.b_slope},
+                               {"b_intercept", l.b_intercept},
+                               {"size_unit_m", l.size_unit_m}});
+  if (!laws.empty()) root.insert("lambda_t_size_law", laws);
   for (auto &[key, array] :
        {std::pair{"psd", &psd}, std::pair{"creep_curve", &creep}, std::pair{"crushing", &crushing},
         std::pair{"lambda_t", &lambda}, std::pair{"lambda_t_fit", &fits}})

@@ -6,7 +6,7 @@
 // Top level: format = "rockcreep-reference", version = 1, source = "..."
 // (provenance), then any of five data sections, each an array of tables so a
 // file can hold several entries: [[psd]], [[creep_curve]], [[crushing]],
-// [[lambda_t]], [[lambda_t_fit]]. Unknown keys inside them are errors. Any
+// [[lambda_t]], [[lambda_t_fit]], [[lambda_t_size_law]]. Unknown keys inside them are errors. Any
 // other single [table] ([table1], [notes], ...) is documentation and ignored;
 // other top-level keys and other arrays of tables are errors, so a misspelt
 // section does not pass silently. Entries are named in messages by section
@@ -67,6 +67,22 @@ struct ReferenceLambdaTFit {
   int line = 0;
 };
 
+/// [[lambda_t_size_law]]: a and b of Eq. 15 against the maximum particle size
+/// (Eq. 16): a = a_coefficient (d_max / size_unit_m)^a_exponent,
+/// b = b_slope ln(d_max / size_unit_m) + b_intercept. The paper's d_max is in
+/// mm: size_unit_m = 1e-3.
+struct ReferenceSizeLaw {
+  std::string label;
+  double a_coefficient = 0.0; ///< > 0; the paper's 8.192e-7
+  double a_exponent = 0.0;    ///< the paper's 1.1794
+  double b_slope = 0.0;       ///< the paper's -0.875
+  double b_intercept = 0.0;   ///< the paper's 5.56
+  double size_unit_m = 1e-3;  ///< unit of d_max in the law, m (> 0)
+  int line = 0;
+  /// The law's Eq. 15 fit at one maximum particle size (m, > 0).
+  ReferenceLambdaTFit at(double d_max_m) const;
+};
+
 struct Reference {
   std::string path;
   std::string source; ///< provenance, non-empty
@@ -75,6 +91,7 @@ struct Reference {
   std::vector<ReferenceCrushing> crushing;
   std::vector<ReferenceLambdaT> lambda_t;
   std::vector<ReferenceLambdaTFit> lambda_t_fits;
+  std::vector<ReferenceSizeLaw> size_laws;
 };
 
 /// Reads and validates a reference file. Throws ScenarioError

@@ -72,4 +72,10 @@ std::vector<GradedParticle> drawGradedParticles(
   return particles;
 }
 
+double gradingMaxSize_m(const Grading &grading) {
+  for (std::size_t k = 0; k < grading.size_m.size(); ++k)
+    if (grading.percent_passing[k] >= 100.0) return grading.size_m[k];
+  return 0.0;
+}
+
 } // namespace rc

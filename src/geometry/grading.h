@@ -21,6 +21,9 @@ struct Grading {
 /// Throws ScenarioError naming the file, the line and what was expected.
 Grading readGradingCsv(const std::string &path);
 
+/// d_max: the smallest sieve that everything passes (m); 0 if none does.
+double gradingMaxSize_m(const Grading &grading);
+
 /// One particle to place: its shape name and diameter D.
 struct GradedParticle {
   std::string shape;

@@ -269,6 +269,7 @@ void runOedometerScenario(const RunContext &context) {
   summary["particles"] = result.particles;
   summary["cells"] = result.cells;
   summary["solid_area_m2"] = result.solid_area_m2;
+  summary["grading_max_size_m"] = gradingMaxSize_m(def.grading); // d_max of Eq. 16
   summary["preparation_porosity"] = result.preparation_porosity;
   summary["initial_height_m"] = result.initial_height_m;
   summary["instantaneous_strain"] = result.instantaneous_strain;
@@ -409,6 +410,17 @@ void analyzeOedometer(const std::string &run_dir, const nlohmann::json &manifest
   summary["lambda_t_t1_s"] = index.t1_s;
   summary["lambda_t_t2_s"] = index.t2_s;
   summary["lambda_t_fitted_slope"] = index.fitted_slope;
+
+  // d_max of the specified grading, for runs from before it was recorded.
+  if (!summary.contains("grading_max_size_m")) {
+    try {
+      summary["grading_max_size_m"] = gradingMaxSize_m(readGradingCsv(
+          resolveScenarioPath(manifest.value("scenario_file", ""),
+                              manifest.value("/parameters/sample.grading_csv"_json_pointer, ""))));
+    } catch (const ScenarioError &) {
+      // the grading file has moved: no d_max (compare then skips Eq. 16)
+    }
+  }
 
   // PSD files and measures from the fragment tables (runs with output.tables).
   const fs::path snapshots = fs::path(run_dir) / "snapshots";
