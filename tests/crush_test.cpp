@@ -1,3 +1,4 @@
+#include "record/csv_read.h"
 #include "scenarios/crush.h"
 #include "scenarios/crush_scenario.h"
 
@@ -186,4 +187,35 @@ TEST(AnalyzeCli, RecomputesDerivedFiguresFromRawOutputs) {
   EXPECT_NE(runCli("analyze " + (base / "creep").string() + " --set output.sieve_size=sphere"), 0);
   EXPECT_NE(runCli("analyze " + (base / "creep").string() + " --set no.such_key=1"), 0);
   EXPECT_NE(runCli("analyze " + (base / "missing").string()), 0);
+}
+
+TEST(CrushTables, FirstCrackBondsAndFragmentTablesAreConsistent) {
+  // bonds.csv at the first-crack load: the most loaded crack is exactly at
+  // K_c (the load was solved for it), none above; fragments.csv holds every
+  // cell of the particle, before and after.
+  namespace fs = std::filesystem;
+  const fs::path base = fs::temp_directory_path() / "rockcreep_crush_tables";
+  fs::remove_all(base);
+  ASSERT_EQ(runCli("run " + scenario("single_particle_crush.toml") + " --out " + base.string() +
+                   " --set test.particles=4 --set output.vtk=false --quiet"),
+            0);
+  const CsvData results = readCsv((base / "crush_results.csv").string());
+  for (std::size_t i = 0; i < results.rows.size(); ++i) {
+    const std::string name =
+        "particle_" + std::string(4 - std::to_string(i).size(), '0') + std::to_string(i);
+    const CsvData bonds =
+        readCsv((base / "snapshots" / (name + "_first_crack") / "bonds.csv").string());
+    double max_ratio = 0.0;
+    for (const auto &row : bonds.rows)
+      max_ratio = std::max(max_ratio, std::stod(row[bonds.column("Ke_over_Kc")]));
+    EXPECT_NEAR(max_ratio, 1.0, 1e-9) << name;
+    const int cells = std::stoi(results.rows[i][results.column("cells")]);
+    for (const char *stage : {"_initial", "_final"}) {
+      const CsvData fragments =
+          readCsv((base / "snapshots" / (name + stage) / "fragments.csv").string());
+      int total = 0;
+      for (const auto &row : fragments.rows) total += std::stoi(row[fragments.column("cells")]);
+      EXPECT_EQ(total, cells) << name << stage;
+    }
+  }
 }

@@ -58,29 +58,40 @@ std::vector<FragmentRecord> readFragmentsCsv(const std::string &path) {
   return records;
 }
 
-void writeBondsCsv(const World &world, const std::vector<CrackEvaluation> &cracks,
-                   double toughness_Pa_sqrt_m, const std::string &path) {
-  CsvTable table({"bond", "particle", "fragment", "cell_a", "cell_b", "x_m", "y_m", "normal_x",
-                  "normal_y", "F_n_N_per_m", "F_s_N_per_m", "sigma_n_Pa", "tau_Pa", "half_length_m",
-                  "K_I_Pa_sqrt_m", "K_II_Pa_sqrt_m", "theta0_deg", "Ke_over_Kc", "state"});
+std::vector<BondRecord> bondRecords(const World &world,
+                                    const std::vector<CrackEvaluation> &cracks) {
+  std::vector<BondRecord> records;
   for (const CrackEvaluation &c : cracks) {
     const Pose pose = world.fragmentPose(c.fragment);
     const ClusterGeometry &g = world.particle(c.particle).geometry;
     const BondGeometry &b = g.bonds[c.bond];
-    const Vec2 point = pose.toWorld(b.point_m), normal = pose.rotateToWorld(b.normal);
     const double width_m = 2.0 * g.cell_radius_m; // Eq. 6: sigma = F / 2r
+    records.push_back({c.bond, c.particle, c.fragment, b.cell_a, b.cell_b, pose.toWorld(b.point_m),
+                       pose.rotateToWorld(b.normal), c.normal_stress_Pa * width_m,
+                       c.shear_stress_Pa * width_m, c});
+  }
+  return records;
+}
+
+void writeBondsCsv(const std::vector<BondRecord> &bonds, double toughness_Pa_sqrt_m,
+                   const std::string &path) {
+  CsvTable table({"bond", "particle", "fragment", "cell_a", "cell_b", "x_m", "y_m", "normal_x",
+                  "normal_y", "F_n_N_per_m", "F_s_N_per_m", "sigma_n_Pa", "tau_Pa", "half_length_m",
+                  "K_I_Pa_sqrt_m", "K_II_Pa_sqrt_m", "theta0_deg", "Ke_over_Kc", "state"});
+  for (const BondRecord &r : bonds) {
+    const CrackEvaluation &c = r.crack;
     table.row()
-        .add(c.bond)
-        .add(c.particle)
-        .add(c.fragment)
-        .add(b.cell_a)
-        .add(b.cell_b)
-        .add(point.x())
-        .add(point.y())
-        .add(normal.x())
-        .add(normal.y())
-        .add(c.normal_stress_Pa * width_m)
-        .add(c.shear_stress_Pa * width_m)
+        .add(r.bond)
+        .add(r.particle)
+        .add(r.fragment)
+        .add(r.cell_a)
+        .add(r.cell_b)
+        .add(r.point_m.x())
+        .add(r.point_m.y())
+        .add(r.normal.x())
+        .add(r.normal.y())
+        .add(r.normal_force_N)
+        .add(r.shear_force_N)
         .add(c.normal_stress_Pa)
         .add(c.shear_stress_Pa)
         .add(c.half_length_m)

@@ -51,6 +51,8 @@ private:
   double gap_m() const;
   UnitLoadState settleAndEvaluate();
   void failCracks(const std::vector<CrackAtUnitLoad> &cracks, double load_N_per_m);
+  std::vector<BondRecord> bondsAtLoad(const std::vector<CrackAtUnitLoad> &cracks,
+                                      double load_N_per_m) const;
 
   const CrushTestDef &def_;
   Rng rng_;
@@ -172,6 +174,22 @@ UnitLoadState CrushTest::settleAndEvaluate() {
   return state;
 }
 
+// The cracks' loads at a platen load: everything is linear in P.
+std::vector<BondRecord> CrushTest::bondsAtLoad(const std::vector<CrackAtUnitLoad> &cracks,
+                                               double load_N_per_m) const {
+  std::vector<CrackEvaluation> loaded;
+  for (const CrackAtUnitLoad &unit : cracks) {
+    CrackEvaluation c = unit.crack;
+    c.normal_stress_Pa *= load_N_per_m;
+    c.shear_stress_Pa *= load_N_per_m;
+    c.k = {c.k.mode_I * load_N_per_m, c.k.mode_II * load_N_per_m};
+    c.mts.equivalent_Pa_sqrt_m *= load_N_per_m;
+    c.state = classify(def_.crack, c.mts.equivalent_Pa_sqrt_m);
+    loaded.push_back(c);
+  }
+  return bondRecords(world_, loaded);
+}
+
 void CrushTest::failCracks(const std::vector<CrackAtUnitLoad> &cracks, double load_N_per_m) {
   // Every crack critical at this load fails; a later one cuts whichever piece
   // holds its bond by then, so several failures in one fragment compose.
@@ -260,6 +278,7 @@ CrushResult CrushTest::run(const std::string &vtk_prefix) {
     }
 
     const std::size_t failures_before = result_.failures.size();
+    if (failures_before == 0) result_.bonds_first_crack = bondsAtLoad(state.cracks, load);
     failCracks(state.cracks, load);
     if (failures_before == 0 && !result_.failures.empty()) {
       const CrackFailure &failure = result_.failures.front();

@@ -16,6 +16,7 @@
 #include "crack/crack.h"
 #include "fracture/fragment_sizes.h"
 #include "geometry/cluster.h"
+#include "record/snapshot_tables.h"
 #include "world/world.h"
 
 #include <cstdint>
@@ -97,6 +98,7 @@ struct CrushResult {
   std::vector<CrackFailure> failures;
   std::vector<FragmentRecord> fragments_initial; ///< the particle at rest, before loading
   std::vector<FragmentRecord> fragments_final;   ///< when the test stopped
+  std::vector<BondRecord> bonds_first_crack;     ///< loaded cracks at the first-crack load
 };
 
 /// Runs one particle. rng_stream selects the particle's own random stream of

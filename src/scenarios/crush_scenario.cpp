@@ -307,6 +307,12 @@ void runCrush(const RunContext &context) {
         pvd.add(stage == std::string("initial") ? 0.0 : 1.0, int(i), name + ".vtp",
                 fmt::format("particle {} {}", i, stage));
     }
+    if (params.flag("output.tables") && !r.bonds_first_crack.empty()) {
+      const fs::path dir = out / "snapshots" / fmt::format("particle_{:04d}_first_crack", i);
+      fs::create_directories(dir);
+      writeBondsCsv(r.bonds_first_crack, def.crack.toughness_Pa_sqrt_m,
+                    (dir / "bonds.csv").string());
+    }
   }
   if (!vtk_dir.empty()) pvd.write((fs::path(vtk_dir) / "run.pvd").string());
   table.write((out / "crush_results.csv").string());

@@ -331,7 +331,7 @@ void OedometerTest::snapshot(const std::string &vtk_dir, const std::string &name
     std::filesystem::create_directories(dir);
     writeFragmentsCsv(fragmentRecords(*world_), def_.sieve_size, (dir / "fragments.csv").string());
     if (loaded)
-      writeBondsCsv(*world_, last_cracks_, def_.crack.toughness_Pa_sqrt_m,
+      writeBondsCsv(bondRecords(*world_, last_cracks_), def_.crack.toughness_Pa_sqrt_m,
                     (dir / "bonds.csv").string());
   }
   if (vtk_dir.empty()) return;
