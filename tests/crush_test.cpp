@@ -2,6 +2,7 @@
 #include "scenarios/crush.h"
 #include "scenarios/crush_scenario.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -201,8 +202,7 @@ TEST(CrushTables, FirstCrackBondsAndFragmentTablesAreConsistent) {
             0);
   const CsvData results = readCsv((base / "crush_results.csv").string());
   for (std::size_t i = 0; i < results.rows.size(); ++i) {
-    const std::string name =
-        "particle_" + std::string(4 - std::to_string(i).size(), '0') + std::to_string(i);
+    const std::string name = fmt::format("particle_{:04d}", i);
     const CsvData bonds =
         readCsv((base / "snapshots" / (name + "_first_crack") / "bonds.csv").string());
     double max_ratio = 0.0;
