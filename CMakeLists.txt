@@ -61,9 +61,13 @@ target_link_libraries(rockcreep_engine PUBLIC
   box2d::box2d Eigen3::Eigen GSL::gsl fmt::fmt tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json)
 
-add_executable(rockcreep src/cli/main.cpp)
+# Figures and their tests: Debian's Python, which has python3-matplotlib.
+set(ROCKCREEP_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib (plots, tests)")
+
+add_executable(rockcreep src/cli/main.cpp src/cli/plot_script.cpp)
 target_link_libraries(rockcreep PRIVATE rockcreep::engine CLI11::CLI11)
-target_compile_definitions(rockcreep PRIVATE ROCKCREEP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(rockcreep PRIVATE ROCKCREEP_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                           ROCKCREEP_PYTHON="${ROCKCREEP_PYTHON}")
 
 if(ROCKCREEP_BUILD_TESTS)
   enable_testing()
@@ -91,8 +95,6 @@ if(ROCKCREEP_BUILD_TESTS)
   add_dependencies(rockcreep_tests rockcreep)
   include(GoogleTest)
   gtest_discover_tests(rockcreep_tests DISCOVERY_TIMEOUT 60)
-  # Figures and VTK read-back: Debian's Python, which has python3-matplotlib.
-  set(ROCKCREEP_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib (plots, tests)")
   add_test(NAME plot_figures COMMAND ${ROCKCREEP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/plot_test.py)
   add_test(NAME vtk_readback COMMAND ${ROCKCREEP_PYTHON}
            ${CMAKE_CURRENT_SOURCE_DIR}/tests/vtk_readback_test.py $<TARGET_FILE:rockcreep>)
