@@ -544,9 +544,17 @@ def figure_grading(run_dir, manifest, summary, out_dir):
                 color=colors[stage], lw=1.5,
                 label=stage_label(stage, stats[stage]))
     if sieves is not None:
+        # The sieves that tell something: from the last one nothing passes
+        # to the first one everything passes.
+        both = np.vstack([sieves["percent_passing_initial"],
+                          sieves["percent_passing_final"]])
+        empty = np.nonzero(both.max(axis=0) <= 0.0)[0]
+        full = np.nonzero(both.min(axis=0) >= 100.0)[0]
+        first = empty[-1] if empty.size else 0
+        last = full[0] + 1 if full.size else both.shape[1]
         for stage in ("initial", "final"):
-            ax.plot(1e3 * sieves["sieve_m"],
-                    sieves[f"percent_passing_{stage}"], "o", ms=5,
+            ax.plot(1e3 * sieves["sieve_m"][first:last],
+                    sieves[f"percent_passing_{stage}"][first:last], "o", ms=5,
                     mfc="none", color=colors[stage],
                     label=f"{stage}, standard sieves")
     if spec is not None:
