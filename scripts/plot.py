@@ -185,14 +185,15 @@ def read_summary(run_dir):
 
 
 def read_creep(run_dir):
-    """creep.csv with creep strain (axial strain less the loading strain)."""
+    """creep.csv with creep strain (axial strain less the instantaneous one)."""
     path = run_dir / "creep.csv"
     table = read_csv(path, ["time_s", "axial_strain"], ["kind"])
     if table["time_s"].size == 0:
         raise PlotError(f"{path}: no data rows")
-    loading = [i for i, kind in enumerate(table["kind"]) if kind == "loading"]
-    # The instantaneous strain is the one of the last loading equilibrium.
-    base = table["axial_strain"][loading[-1]] if loading else 0.0
+    # The instantaneous strain is the one at the end of the t = 0 rows: the
+    # loading and the cascade of critical failures it set off.
+    at_zero = np.nonzero(table["time_s"] == 0.0)[0]
+    base = table["axial_strain"][at_zero[-1]] if at_zero.size else 0.0
     table["creep_strain"] = table["axial_strain"] - base
     table["instantaneous_strain"] = base
     return table

@@ -60,7 +60,8 @@ void writeOedometerRun(const fs::path &dir, double stress_Pa, double lambda_t,
                                    .dump());
   write(dir / "summary.json",
         nlohmann::json{{"lambda_t", lambda_t}, {"grading_max_size_m", 0.04}}.dump());
-  // Two loading rows (creep strain counts from 0.02), then the creep events.
+  // Two loading rows and a critical cascade at t = 0 (creep strain counts
+  // from its 0.021), then the creep events.
   write(dir / "creep.csv", "time_s,steps,axial_strain,porosity,kind\n"
                            "0,10,0.01,0.3,loading\n"
                            "0,20,0.02,0.3,loading\n"
@@ -157,12 +158,13 @@ TEST(CompareCli, SyntheticOedometerRunsAgainstKnownCurves) {
   EXPECT_EQ(initial[0].at("difference").get<double>(), 0.0);
   EXPECT_NE(initial[0].at("note").get<std::string>().find("the only one"), std::string::npos);
 
-  // Creep: ours 0.001 / 0.002 / 0.003 on [1, 10) / [10, 1000) / [1000, 1e4] s,
-  // the reference 0.001: the RMS lies between 0.001 and 0.002, over [1, 1e4] s.
+  // Creep strain counts from the last row at t = 0 (0.021): ours 0 / 0.001 /
+  // 0.002 on [1, 10) / [10, 1000) / [1000, 1e4] s against the reference's
+  // 0.001 is off by 0.001 on half of the ln t range: RMS 0.001 / sqrt(2),
+  // to the resolution of 200 points.
   const auto creep = rows(c, "creep_rms");
   ASSERT_EQ(creep.size(), 1u);
-  EXPECT_GT(creep[0].at("difference").get<double>(), 0.001);
-  EXPECT_LT(creep[0].at("difference").get<double>(), 0.002);
+  EXPECT_NEAR(creep[0].at("difference").get<double>(), 0.001 / std::sqrt(2.0), 2e-5);
   EXPECT_NE(creep[0].at("note").get<std::string>().find("t = 1 to 1e+04 s"), std::string::npos);
 
   // lambda_t: the [[lambda_t]] point wins over the fit.

@@ -345,6 +345,18 @@ class Figures(unittest.TestCase):
 class Helpers(unittest.TestCase):
     """The pure functions of plot.py."""
 
+    def test_creep_strain_counts_from_the_end_of_the_t0_cascade(self):
+        # Loading, then critical failures at t = 0: the instantaneous strain
+        # is that of the last t = 0 row, as summary.json counts it.
+        with tempfile.TemporaryDirectory() as folder:
+            run = pathlib.Path(folder)
+            (run / "creep.csv").write_text(
+                "time_s,axial_strain,kind\n0,0.010,loading\n"
+                "0,0.015,critical\n5,0.016,subcritical\n")
+            table = plot.read_creep(run)
+        self.assertEqual(table["instantaneous_strain"], 0.015)
+        self.assertAlmostEqual(table["creep_strain"][-1], 0.001, places=15)
+
     def test_fitted_lambda_t(self):
         t = np.geomspace(1e-2, 1e9, 40)
         strain = 0.01 + 0.002 * np.log(t)

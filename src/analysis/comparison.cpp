@@ -104,7 +104,8 @@ std::optional<PsdCurve> readOurPsd(const fs::path &path) {
 }
 
 // Our creep curve from creep.csv as steps: creep strain = axial strain minus
-// that of the last loading row; rows from that one on.
+// the instantaneous strain, that of the last row at t = 0 (the loading and the
+// cascade of critical failures it set off), as summary.json counts it.
 struct OurCreep {
   CreepCurve steps;
   std::string note;
@@ -112,20 +113,13 @@ struct OurCreep {
 std::optional<OurCreep> readOurCreep(const fs::path &path) {
   if (!fs::exists(path)) return std::nullopt;
   const CsvData table = readCsv(path.string());
-  const int time = table.column("time_s"), strain = table.column("axial_strain"),
-            kind = table.column("kind");
+  const int time = table.column("time_s"), strain = table.column("axial_strain");
   if (table.rows.empty()) return std::nullopt;
   std::size_t start = 0;
-  bool loading = false;
-  for (std::size_t i = 0; i < table.rows.size(); ++i)
-    if (table.rows[i][std::size_t(kind)] == "loading") {
-      start = i;
-      loading = true;
-    } else {
-      break;
-    }
+  while (start + 1 < table.rows.size() && cell(table, start + 1, time) == 0.0) ++start;
   OurCreep out;
-  if (!loading) out.note = "no loading rows in creep.csv: strain relative to the first row; ";
+  if (cell(table, start, time) != 0.0)
+    out.note = "no rows at t = 0 in creep.csv: strain relative to the first row; ";
   const double base = cell(table, start, strain);
   for (std::size_t i = start; i < table.rows.size(); ++i) {
     const double t = cell(table, i, time);
