@@ -251,11 +251,15 @@ def lambda_t_secant(time_s, strain, t1, t2):
     return (s2 - s1) / math.log(t2 / t1), s1, s2
 
 
-def lambda_t_fitted(time_s, strain, t1):
-    """Least-squares slope and intercept of strain on ln t for t >= t1."""
+def lambda_t_fitted(time_s, strain, kind):
+    """Least-squares slope and intercept of strain on ln t over the
+    subcritical failures and the last row, as the simulator's
+    lambda_t_fitted_slope."""
     time_s = np.asarray(time_s, dtype=float)
     strain = np.asarray(strain, dtype=float)
-    keep = (time_s > 0.0) & (time_s >= t1 * (1.0 - 1e-12))
+    keep = np.array([k == "subcritical" for k in kind], dtype=bool)
+    keep[-1] = True
+    keep &= time_s > 0.0
     slope, intercept, _ = fit_line(np.log(time_s[keep]), strain[keep])
     return slope, intercept
 
@@ -436,15 +440,13 @@ def draw_creep(ax, table, summary, label=None, color=None, lines=True):
             color="tab:red", lw=1.2,
             label=rf"Eq. 14 secant: $\lambda_t$ = {lam:.3e}")
     try:
-        slope, intercept = lambda_t_fitted(t, table["creep_strain"], t1)
+        slope, intercept = lambda_t_fitted(t, table["creep_strain"],
+                                           table["kind"])
     except ValueError:
         note("fewer than two creep times after t1: no least-squares line")
         return True
-    label = rf"least squares ($t \geq t_1$): $\lambda_t$ = {slope:.3e}"
-    summary_slope = number((summary or {}).get("lambda_t_fitted_slope"))
-    if summary_slope is not None:
-        # The simulator fits the subcritical rows and the end point only.
-        label += f" (summary.json: {summary_slope:.3e})"
+    label = (rf"least squares over the subcritical failures: "
+             rf"$\lambda_t$ = {slope:.3e}")
     ax.plot(grid, 100.0 * (intercept + slope * np.log(grid)), ":",
             color="tab:green", lw=1.5, label=label)
     return True

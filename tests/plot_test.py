@@ -360,14 +360,18 @@ class Helpers(unittest.TestCase):
     def test_fitted_lambda_t(self):
         t = np.geomspace(1e-2, 1e9, 40)
         strain = 0.01 + 0.002 * np.log(t)
-        slope, intercept = plot.lambda_t_fitted(t, strain, 1.0)
+        kind = ["subcritical"] * 39 + ["end"]
+        slope, intercept = plot.lambda_t_fitted(t, strain, kind)
         self.assertAlmostEqual(slope, 0.002, delta=1e-12)
         self.assertAlmostEqual(intercept, 0.01, delta=1e-12)
 
-    def test_fitted_lambda_t_ignores_times_before_t1(self):
-        t = np.array([0.0, 0.1, 1.0, 10.0, 100.0])
-        strain = np.array([5.0, 5.0, 0.0, math.log(10.0), math.log(100.0)])
-        slope, _ = plot.lambda_t_fitted(t, strain, 1.0)
+    def test_fitted_lambda_t_uses_subcritical_rows_and_the_end(self):
+        # As the simulator's lambda_t_fitted_slope: loading and critical rows
+        # (here off the line) do not count.
+        t = np.array([0.0, 1.0, 1.0, 10.0, 100.0])
+        strain = np.array([5.0, 0.0, 7.0, math.log(10.0), math.log(100.0)])
+        kind = ["loading", "subcritical", "critical", "subcritical", "end"]
+        slope, _ = plot.lambda_t_fitted(t, strain, kind)
         self.assertAlmostEqual(slope, 1.0, places=12)
 
     def test_secant_lambda_t(self):
