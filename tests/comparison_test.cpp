@@ -89,8 +89,8 @@ TEST(CompareCli, CrushingBatchAgainstThePaperAndAgainstStrengths) {
   // Against the paper: m = 5.7 for A = 0.5, s = 0.1 (the scenario's values).
   // The figure script runs too; whether it works does not matter here.
   ASSERT_EQ(runCli("compare " + run.string() + " " + sourceFile("data/paper_results.toml")), 0);
-  EXPECT_TRUE(fs::exists(run / "comparison" / "comparison.csv"));
-  const nlohmann::json paper = readJson(run / "comparison" / "comparison.json");
+  EXPECT_TRUE(fs::exists(run / "comparison" / "paper_results" / "comparison.csv"));
+  const nlohmann::json paper = readJson(run / "comparison" / "paper_results" / "comparison.json");
   ASSERT_EQ(paper.at("runs").size(), 1u);
   const auto m_rows = rows(paper, "weibull_m");
   ASSERT_EQ(m_rows.size(), 1u); // the A = 0.1, s = 0.05 entry does not match
@@ -144,7 +144,7 @@ TEST(CompareCli, SyntheticOedometerRunsAgainstKnownCurves) {
   ASSERT_EQ(
       runCli("compare " + run.string() + " " + (base / "reference.toml").string() + " --no-figure"),
       0);
-  const nlohmann::json c = readJson(run / "comparison" / "comparison.json");
+  const nlohmann::json c = readJson(run / "comparison" / "reference" / "comparison.json");
   const auto ks = rows(c, "psd_final_ks");
   ASSERT_EQ(ks.size(), 1u);
   EXPECT_NEAR(ks[0].at("difference").get<double>(), 0.10, 1e-12);
@@ -182,7 +182,7 @@ TEST(CompareCli, SyntheticOedometerRunsAgainstKnownCurves) {
   ASSERT_EQ(
       runCli("compare " + set.string() + " " + (base / "reference.toml").string() + " --no-figure"),
       0);
-  const nlohmann::json s = readJson(set / "comparison" / "comparison.json");
+  const nlohmann::json s = readJson(set / "comparison" / "reference" / "comparison.json");
   EXPECT_EQ(s.at("runs").size(), 2u);
   const auto a = rows(s, "lambda_t_fit_a"), b = rows(s, "lambda_t_fit_b");
   ASSERT_EQ(a.size(), 1u); // the [[lambda_t]] table has one stress: no fit of it
@@ -244,7 +244,8 @@ TEST(CompareCli, PaperSizeLawAtTheRunsMaximumSize) {
   ASSERT_EQ(runCli("compare " + (base / "run").string() + " " +
                    sourceFile("data/paper_results.toml") + " --no-figure"),
             0);
-  const nlohmann::json c = readJson(base / "run" / "comparison" / "comparison.json");
+  const nlohmann::json c =
+      readJson(base / "run" / "comparison" / "paper_results" / "comparison.json");
   const auto ratios = rows(c, "lambda_t_ratio");
   ASSERT_EQ(ratios.size(), 9u);
   const double a = 8.192e-7 * std::pow(40.0, 1.1794), b = -0.875 * std::log(40.0) + 5.56;

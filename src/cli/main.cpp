@@ -49,7 +49,12 @@ void listScenarios() {
 // in out_dir, then the figure (plot.py; its failure is only a warning).
 int compareCommand(const std::string &run_or_set, const std::string &reference_file,
                    std::string out_dir, bool figure) {
-  if (out_dir.empty()) out_dir = (std::filesystem::path(run_or_set) / "comparison").string();
+  // Default: one directory per reference, so comparisons with several sit side by side.
+  if (out_dir.empty()) {
+    std::filesystem::path name = std::filesystem::path(reference_file).lexically_normal();
+    if (!name.has_filename()) name = name.parent_path(); // "runs/disk/"
+    out_dir = (std::filesystem::path(run_or_set) / "comparison" / name.stem()).string();
+  }
   // A run or a set as the reference (e.g. the same specimen with disk cells):
   // turned into a reference file in out_dir, which the figure reads.
   std::vector<std::string> warnings;
@@ -130,7 +135,8 @@ int main(int argc, char **argv) {
                    "reference TOML (data/paper_results.toml, or see "
                    "data/example_reference.toml)")
       ->required();
-  compare->add_option("--out", compare_out, "output directory (default RUN_DIR_OR_SET/comparison)");
+  compare->add_option("--out", compare_out,
+                      "output directory (default RUN_DIR_OR_SET/comparison/REFERENCE_NAME)");
   bool compare_no_figure = false;
   compare->add_flag("--no-figure", compare_no_figure, "do not run scripts/plot.py afterwards");
   CLI::App *plot = app.add_subcommand("plot", "make figures with scripts/plot.py");
