@@ -1064,9 +1064,8 @@ def comparison_table(ax, rows, limit=22):
     table.auto_set_column_width(list(range(len(columns))))
     table.scale(1.0, 1.3)
     if len(rows) > limit:
-        ax.text(0.5, 0.0, f"... {len(rows) - limit} more rows in "
-                f"comparison.json", transform=ax.transAxes, ha="center",
-                fontsize=7)
+        ax.set_title(f"Comparison rows: the first {limit} of {len(rows)} "
+                     f"(all, with notes, in comparison.csv)", fontsize=10)
 
 
 def plot_comparison(comparison_dir, out_dir):
