@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <numeric>
 
 using namespace rc;
@@ -173,6 +174,24 @@ TEST(Oedometer, SavedSpecimenStartsAnotherStressLevel) {
     EXPECT_NE(std::string(e.what()).find("sample.specimen_in"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("width"), std::string::npos) << e.what();
   }
+}
+
+TEST(Oedometer, DiskCellsFromAHexagonSpecimenKeepTheParticles) {
+  // The same specimen with disk cells: a hexagon-cell specimen saved, then
+  // started with disk cells. Same particles and cells; the solid shrinks by
+  // the cell area ratio pi / (2 sqrt 3) and re-settles under the platen.
+  const auto path = (std::filesystem::temp_directory_path() / "rc_hex_specimen.json").string();
+  OedometerDef hexagons = tinySpecimen({"test.max_events=1"});
+  hexagons.specimen_out = path;
+  const OedometerResult a = runOedometer(hexagons, 3);
+  OedometerDef disks = tinySpecimen({"test.max_events=3", "sample.cell_shape=disk"});
+  disks.specimen_in = path;
+  const OedometerResult b = runOedometer(disks, 3);
+  EXPECT_EQ(a.particles, b.particles);
+  EXPECT_EQ(a.cells, b.cells);
+  EXPECT_NEAR(b.solid_area_m2 / a.solid_area_m2, std::numbers::pi / (2.0 * std::sqrt(3.0)), 1e-12);
+  EXPECT_NEAR(pieceArea(b.fragments_final), b.solid_area_m2, 1e-12 * b.solid_area_m2);
+  EXPECT_LT(b.initial_height_m, a.initial_height_m); // smaller cells settle lower
 }
 
 TEST(Oedometer, DiskCellVariantRunsTheSameScenario) {

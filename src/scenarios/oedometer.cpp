@@ -433,8 +433,8 @@ OedometerTest::readSpecimen(double &region_height_m) const {
   if (std::abs(j.value("width_m", 0.0) - def_.width_m) > 1e-12)
     fail(fmt::format("specimen width {} m differs from sample.width_m = {} m",
                      j.value("width_m", 0.0), def_.width_m));
-  if (j.value("cell_shape", "") != toString(def_.cell_shape))
-    fail("cell shape differs from sample.cell_shape");
+  // Another cell shape is allowed: the same particles (shape, size, pose,
+  // cracks) with disk instead of hexagon cells, or back, re-settled.
   std::vector<PlacedParticle> particles;
   try {
     region_height_m = j.at("top_platen_y_m").get<double>() - 1e-3; // the platen starts 1 mm above
