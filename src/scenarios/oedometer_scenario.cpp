@@ -381,7 +381,8 @@ CompressibilityIndex compressibilityIndex(const OedometerResult &result) {
   return index;
 }
 
-// Recomputes the lambda_t figures of summary.json from creep.csv.
+// Recomputes the lambda_t figures of summary.json from creep.csv, and the PSD
+// files and measures from the prepared and final fragments.csv.
 void analyzeOedometer(const std::string &run_dir, const nlohmann::json &manifest) {
   namespace fs = std::filesystem;
   const CsvData table = readCsv((fs::path(run_dir) / "creep.csv").string());
