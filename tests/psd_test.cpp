@@ -133,6 +133,17 @@ TEST(FragmentSizes, FragmentsCsvRoundTrips) {
 
   std::ofstream(path) << "fragment,particle\n1,2\n";
   EXPECT_THROW(readFragmentsCsv(path), ScenarioError); // missing columns, named in the error
+  // A cell that is not a number: the file, its line and the column named.
+  std::ofstream(path) << "fragment,particle,cells,area_m2,equivalent_diameter_m,min_feret_m,"
+                         "sieve_size_m,mass_kg_per_m,centroid_x_m,centroid_y_m\n"
+                         "1,2,3,1e-5,1e-3,1e-3,1e-3,0.02,0,0\n\n1,2,x,1,1,1,1,1,1,1\n";
+  try {
+    readFragmentsCsv(path);
+    FAIL() << "no error";
+  } catch (const ScenarioError &e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":4: column 'cells'"), std::string::npos)
+        << e.what();
+  }
   std::filesystem::remove(path);
 }
 

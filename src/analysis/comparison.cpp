@@ -66,19 +66,6 @@ std::optional<double> parameter(const nlohmann::json &manifest, const std::strin
   return jsonNumber(*it, key);
 }
 
-// A number from a CSV cell; the message names the file, line and column.
-double cell(const CsvData &table, std::size_t row, int column) {
-  const std::string &text = table.rows[row][std::size_t(column)];
-  try {
-    std::size_t used = 0;
-    const double value = std::stod(text, &used);
-    if (used == text.size()) return value;
-  } catch (const std::exception &) {
-  }
-  throw ScenarioError(fmt::format("{}:{}: column '{}': '{}' is not a number", table.path, row + 2,
-                                  table.header[std::size_t(column)], text));
-}
-
 // Our PSD file (size_m, percent_passing); nullopt if absent. Sizes must not
 // decrease; repeated sizes keep the largest percentage (passing is <= size).
 std::optional<PsdCurve> readOurPsd(const fs::path &path) {
@@ -87,7 +74,7 @@ std::optional<PsdCurve> readOurPsd(const fs::path &path) {
   const int size = table.column("size_m"), passing = table.column("percent_passing");
   PsdCurve curve;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
-    const double s = cell(table, i, size), p = cell(table, i, passing);
+    const double s = table.number(i, size), p = table.number(i, passing);
     if (!std::isfinite(s) || !(s > 0.0) || !std::isfinite(p)) continue;
     if (!curve.size_m.empty() && s < curve.size_m.back())
       throw ScenarioError(
@@ -116,17 +103,17 @@ std::optional<OurCreep> readOurCreep(const fs::path &path) {
   const int time = table.column("time_s"), strain = table.column("axial_strain");
   if (table.rows.empty()) return std::nullopt;
   std::size_t start = 0;
-  while (start + 1 < table.rows.size() && cell(table, start + 1, time) == 0.0) ++start;
+  while (start + 1 < table.rows.size() && table.number(start + 1, time) == 0.0) ++start;
   OurCreep out;
-  if (cell(table, start, time) != 0.0)
+  if (table.number(start, time) != 0.0)
     out.note = "no rows at t = 0 in creep.csv: strain relative to the first row; ";
-  const double base = cell(table, start, strain);
+  const double base = table.number(start, strain);
   for (std::size_t i = start; i < table.rows.size(); ++i) {
-    const double t = cell(table, i, time);
+    const double t = table.number(i, time);
     if (!out.steps.time_s.empty() && t < out.steps.time_s.back())
       throw ScenarioError(fmt::format("{}:{}: time_s decreases", table.path, i + 2));
     out.steps.time_s.push_back(t);
-    out.steps.creep_strain.push_back(cell(table, i, strain) - base);
+    out.steps.creep_strain.push_back(table.number(i, strain) - base);
   }
   return out;
 }
@@ -405,7 +392,7 @@ std::vector<OurWeibull> readOurWeibull(const fs::path &dir, const nlohmann::json
   std::vector<double> order;
   std::map<double, std::vector<double>> strengths;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
-    const double d = cell(table, i, d_col), s = cell(table, i, s_col);
+    const double d = table.number(i, d_col), s = table.number(i, s_col);
     if (!strengths.count(d)) order.push_back(d);
     std::vector<double> &group = strengths[d];
     if (s > 0.0) group.push_back(s); // 0: the particle never cracked
@@ -547,8 +534,8 @@ Reference referenceFromRuns(const std::string &run_or_set, std::vector<std::stri
       const int d_col = table.column("diameter_m"), s_col = table.column("strength_Pa");
       std::map<double, std::vector<double>> strengths;
       for (std::size_t i = 0; i < table.rows.size(); ++i)
-        if (cell(table, i, s_col) > 0.0) // 0: the particle never cracked
-          strengths[cell(table, i, d_col)].push_back(cell(table, i, s_col));
+        if (table.number(i, s_col) > 0.0) // 0: the particle never cracked
+          strengths[table.number(i, d_col)].push_back(table.number(i, s_col));
       for (const auto &[diameter, values] : strengths)
         ref.crushing.push_back({label, diameter, parameter(manifest, "crack.A"),
                                 parameter(manifest, "crack.s"), values, std::nullopt, std::nullopt,

@@ -28,6 +28,18 @@ int CsvData::column(const std::string &name) const {
   throw ScenarioError(fmt::format("{}: no column '{}'", path, name));
 }
 
+double CsvData::number(std::size_t row, int column) const {
+  const std::string &text = rows[row][std::size_t(column)];
+  try {
+    std::size_t used = 0;
+    const double value = std::stod(text, &used);
+    if (used == text.size()) return value;
+  } catch (const std::exception &) { // stod: not a number, or out of range
+  }
+  throw ScenarioError(fmt::format("{}:{}: column '{}': '{}' is not a number", path, lines[row],
+                                  header[std::size_t(column)], text));
+}
+
 CsvData readCsv(const std::string &path) {
   std::ifstream in(path);
   if (!in) throw ScenarioError(fmt::format("{}: cannot open", path));
@@ -45,6 +57,7 @@ CsvData readCsv(const std::string &path) {
       throw ScenarioError(fmt::format("{}:{}: {} cells, the header has {}", path, number,
                                       cells.size(), data.header.size()));
     data.rows.push_back(std::move(cells));
+    data.lines.push_back(number);
   }
   if (data.header.empty()) throw ScenarioError(fmt::format("{}: empty file", path));
   return data;

@@ -11,8 +11,12 @@ namespace rc {
 struct CsvData {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
+  std::vector<int> lines; ///< file line of each row, for messages
   /// Column index of a header name; throws ScenarioError naming the file if absent.
   int column(const std::string &name) const;
+  /// The cell as a number; throws ScenarioError naming the file, line and
+  /// column if it is not one.
+  double number(std::size_t row, int column) const;
   std::string path;
 };
 

@@ -2,12 +2,8 @@
 
 #include "record/csv_read.h"
 #include "record/files.h"
-#include "scenarios/params.h"
-
-#include <fmt/format.h>
 
 #include <numbers>
-#include <stdexcept>
 
 namespace rc {
 
@@ -39,21 +35,16 @@ std::vector<FragmentRecord> readFragmentsCsv(const std::string &path) {
             y = table.column("centroid_y_m");
   std::vector<FragmentRecord> records;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
-    const auto &row = table.rows[i];
-    try {
-      FragmentRecord r;
-      r.fragment = std::stoi(row[fragment]);
-      r.particle = std::stoi(row[particle]);
-      r.cells = std::stoi(row[cells]);
-      r.area_m2 = std::stod(row[area]);
-      r.equivalent_diameter_m = std::stod(row[equivalent]);
-      r.min_feret_m = std::stod(row[feret]);
-      r.mass_kg = std::stod(row[mass]);
-      r.centroid_m = Vec2(std::stod(row[x]), std::stod(row[y]));
-      records.push_back(r);
-    } catch (const std::logic_error &) { // stoi/stod: not a number
-      throw ScenarioError(fmt::format("{}:{}: not a number in a fragment row", path, i + 2));
-    }
+    FragmentRecord r;
+    r.fragment = int(table.number(i, fragment));
+    r.particle = int(table.number(i, particle));
+    r.cells = int(table.number(i, cells));
+    r.area_m2 = table.number(i, area);
+    r.equivalent_diameter_m = table.number(i, equivalent);
+    r.min_feret_m = table.number(i, feret);
+    r.mass_kg = table.number(i, mass);
+    r.centroid_m = Vec2(table.number(i, x), table.number(i, y));
+    records.push_back(r);
   }
   return records;
 }

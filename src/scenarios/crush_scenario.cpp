@@ -178,14 +178,14 @@ void analyzeCrush(const std::string &run_dir, const nlohmann::json &manifest) {
             pattern = table.column("first_failure_pattern"),
             mode = table.column("first_failure_mode"), peak = table.column("strength_Pa");
   std::vector<CrushResult> results;
-  for (const auto &row : table.rows) {
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
     CrushResult r;
-    r.diameter_m = std::stod(row[diameter]);
-    r.first_crack_strength_Pa = std::stod(row[first]);
-    r.first_failure_pattern = row[pattern];
-    r.first_failure_mode = row[mode];
+    r.diameter_m = table.number(i, diameter);
+    r.first_crack_strength_Pa = table.number(i, first);
+    r.first_failure_pattern = table.rows[i][std::size_t(pattern)];
+    r.first_failure_mode = table.rows[i][std::size_t(mode)];
     r.cracked = !r.first_failure_pattern.empty();
-    r.peak_strength_Pa = std::stod(row[peak]);
+    r.peak_strength_Pa = table.number(i, peak);
     results.push_back(r);
   }
   const bool series = !manifest.at("parameters").at("test.size_series_m").empty();

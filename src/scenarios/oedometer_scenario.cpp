@@ -389,11 +389,11 @@ void analyzeOedometer(const std::string &run_dir, const nlohmann::json &manifest
   const int time = table.column("time_s"), strain = table.column("axial_strain"),
             kind = table.column("kind");
   OedometerResult result;
-  for (const auto &row : table.rows) {
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
     CreepRow r;
-    r.time_s = std::stod(row[time]);
-    r.axial_strain = std::stod(row[strain]);
-    r.kind = row[kind];
+    r.time_s = table.number(i, time);
+    r.axial_strain = table.number(i, strain);
+    r.kind = table.rows[i][std::size_t(kind)];
     result.creep.push_back(r);
   }
   if (result.creep.empty()) throw ScenarioError(table.path + ": no rows");
