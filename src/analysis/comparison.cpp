@@ -14,7 +14,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
 
 namespace rc {
 
@@ -262,7 +261,7 @@ LambdaPoint oedometerRows(const std::string &run, const fs::path &dir,
   if (!stress || !(*stress > 0.0))
     throw ScenarioError(fmt::format("{}: no parameter 'test.stress_Pa' (a stress in Pa, > 0)",
                                     (dir / "manifest.json").string()));
-  LambdaPoint point{*stress, {}};
+  LambdaPoint point{*stress, {}, {}};
   std::string lambda_note;
   const fs::path summary_path = dir / "summary.json";
   std::optional<double> d_max_m;
@@ -368,6 +367,22 @@ OurWeibull weibullFromJson(const nlohmann::json &entry, double diameter_m) {
   return w;
 }
 
+// The cracked particles' strengths in crush_results.csv, by diameter in the
+// order the diameters first appear (0: the particle never cracked).
+std::vector<std::pair<double, std::vector<double>>> strengthsByDiameter(const fs::path &path) {
+  const CsvData table = readCsv(path.string());
+  const int d_col = table.column("diameter_m"), s_col = table.column("strength_Pa");
+  std::vector<std::pair<double, std::vector<double>>> groups;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const double d = table.number(i, d_col), s = table.number(i, s_col);
+    auto group =
+        std::find_if(groups.begin(), groups.end(), [&](const auto &g) { return g.first == d; });
+    if (group == groups.end()) group = groups.insert(groups.end(), {d, {}});
+    if (s > 0.0) group->second.push_back(s);
+  }
+  return groups;
+}
+
 // weibull.json (by_diameter for a series), else a fit of crush_results.csv.
 std::vector<OurWeibull> readOurWeibull(const fs::path &dir, const nlohmann::json &manifest) {
   const double diameter = parameter(manifest, "particle.diameter_m").value_or(0.0);
@@ -387,21 +402,11 @@ std::vector<OurWeibull> readOurWeibull(const fs::path &dir, const nlohmann::json
   if (!fs::exists(results_path))
     throw ScenarioError(
         fmt::format("{}: neither weibull.json nor crush_results.csv", dir.string()));
-  const CsvData table = readCsv(results_path.string());
-  const int d_col = table.column("diameter_m"), s_col = table.column("strength_Pa");
-  std::vector<double> order;
-  std::map<double, std::vector<double>> strengths;
-  for (std::size_t i = 0; i < table.rows.size(); ++i) {
-    const double d = table.number(i, d_col), s = table.number(i, s_col);
-    if (!strengths.count(d)) order.push_back(d);
-    std::vector<double> &group = strengths[d];
-    if (s > 0.0) group.push_back(s); // 0: the particle never cracked
-  }
-  for (double d : order) {
+  for (const auto &[d, strengths] : strengthsByDiameter(results_path)) {
     OurWeibull w;
     w.diameter_m = d;
     try {
-      const WeibullFit fit = fitWeibull(strengths[d]);
+      const WeibullFit fit = fitWeibull(strengths);
       w.m = fit.modulus_m;
       w.sigma0_Pa = fit.characteristic_Pa;
       w.note = "ours fitted from crush_results.csv; ";
@@ -530,13 +535,8 @@ Reference referenceFromRuns(const std::string &run_or_set, std::vector<std::stri
     const std::string label = fs::path(absolutePath(dir)).filename().string();
     const nlohmann::json manifest = readJsonFile((fs::path(dir) / "manifest.json").string());
     if (manifest.value("kind", "") == "single_particle_crush") {
-      const CsvData table = readCsv((fs::path(dir) / "crush_results.csv").string());
-      const int d_col = table.column("diameter_m"), s_col = table.column("strength_Pa");
-      std::map<double, std::vector<double>> strengths;
-      for (std::size_t i = 0; i < table.rows.size(); ++i)
-        if (table.number(i, s_col) > 0.0) // 0: the particle never cracked
-          strengths[table.number(i, d_col)].push_back(table.number(i, s_col));
-      for (const auto &[diameter, values] : strengths)
+      for (const auto &[diameter, values] :
+           strengthsByDiameter(fs::path(dir) / "crush_results.csv"))
         ref.crushing.push_back({label, diameter, parameter(manifest, "crack.A"),
                                 parameter(manifest, "crack.s"), values, std::nullopt, std::nullopt,
                                 0});
