@@ -204,6 +204,8 @@ TEST(Oedometer, DiskCellVariantRunsTheSameScenario) {
   EXPECT_GT(r.failures.size(), 0u);
   EXPECT_NEAR(pieceArea(r.fragments_final), r.solid_area_m2, 1e-12 * r.solid_area_m2);
   for (const FragmentRecord &f : r.fragments_final) {
-    if (f.cells == 1) EXPECT_NEAR(f.min_feret_m, f.equivalent_diameter_m, 1e-12);
+    if (f.cells == 1) {
+      EXPECT_NEAR(f.min_feret_m, f.equivalent_diameter_m, 1e-12);
+    }
   }
 }
