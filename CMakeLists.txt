@@ -33,6 +33,7 @@ add_library(rockcreep_engine STATIC
   src/fracture/breakage.cpp
   src/fracture/fragment_sizes.cpp
   src/world/world.cpp
+  src/world/welded_cluster.cpp
   src/contact/min_energy.cpp
   src/contact/world_contacts.cpp
   src/creep/creep_clock.cpp
@@ -87,6 +88,7 @@ if(ROCKCREEP_BUILD_TESTS)
     tests/reference_test.cpp
     tests/comparison_test.cpp
     tests/psd_test.cpp
+    tests/welded_cluster_test.cpp
   )
   target_link_libraries(rockcreep_tests PRIVATE rockcreep::engine GTest::gtest_main)
   target_compile_definitions(rockcreep_tests PRIVATE

@@ -5,9 +5,11 @@
 #include "scenarios/crush.h"
 #include "scenarios/crush_scenario.h"
 #include "scenarios/oedometer_scenario.h"
+#include "world/welded_cluster.h"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <functional>
@@ -99,6 +101,111 @@ void benchBondLoads(double side_m) {
   }
 }
 
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// Issue 9's weld-joint row: cells as bodies joined by rigid welds against the
+// compound body, one cluster crushed at 10 MPa mean stress (P = 10 MPa x D),
+// two settle histories (20 and 100 velocity iterations). weld_vs_elastic: the
+// welds against the elastic network under the welded cells' own platen loads
+// (welded_cluster.h), so only the split between bonds differs. weld_vs_project:
+// against the project's answer (compound body, min-energy contact forces with
+// elastic fragments, elastic bond solve), which also counts the split of the
+// platen load between contact points, a weld artifact as well.
+void benchWeldBonds() {
+  const int repeats = 5;
+  for (const char *shape : {"c", "hex61"}) {
+    std::vector<WeldedCrushState> weld_histories;
+    std::vector<std::vector<BondForce>> project_histories;
+    for (int iterations : {20, 100}) {
+      WeldedCrushDef def;
+      def.shape = shape;
+      def.world.velocity_iterations = iterations;
+      std::vector<double> weld_step_s, compound_step_s;
+      SettleReport weld_report, compound_report;
+      WeldedCrushState state;
+      std::vector<BondForce> project;
+      double weld_change = 0.0;
+      int project_contacts = 0;
+      for (int repeat = 0; repeat < repeats; ++repeat) {
+        WeldedCrush weld(def);
+        const double weld_s = secondsOf([&] { weld_report = weld.settle(); });
+        weld_step_s.push_back(weld_s / weld_report.steps);
+        CompoundCrush compound(def);
+        const double compound_s = secondsOf([&] { compound_report = compound.settle(); });
+        compound_step_s.push_back(compound_s / compound_report.steps);
+        if (repeat > 0) continue; // Box2D is deterministic: every repeat gives these
+        state = weld.state();
+        project = compound.bondForces();
+        project_contacts = int(compound.world().contacts().size());
+        // Settled welds are a fixed point, not a transient: 1000 more steps.
+        weld.step(1000);
+        weld_change = compareBondForces(state.weld, weld.state().weld).rms_force_error;
+      }
+      const BondForceError vs_elastic = compareBondForces(state.elastic, state.weld);
+      const BondForceError vs_project = compareBondForces(project, state.weld);
+      const double P = def.load_N_per_m, bond_width_m = def.diameter_m / 9.0; // 2r
+      auto max_tension_MPa = [&](const std::vector<BondForce> &forces) {
+        double largest = 0.0;
+        for (const BondForce &f : forces) largest = std::max(largest, f.normal_N);
+        return largest / bond_width_m / 1e6;
+      };
+      const std::string scene = fmt::format("weld_bonds_{}_vel{}", shape, iterations);
+      const char *s = scene.c_str();
+      const double weld_us = 1e6 * median(weld_step_s), compound_us = 1e6 * median(compound_step_s);
+      row(s, 1, "cells", makeCluster(shape, def.diameter_m).cellCount(), "1");
+      row(s, 1, "bonds", double(state.weld.size()), "1");
+      row(s, repeats, "weld_step", weld_us, "us");
+      row(s, repeats, "compound_step", compound_us, "us");
+      row(s, repeats, "weld_over_compound_step", weld_us / compound_us, "1");
+      row(s, 1, "weld_settle_steps", weld_report.steps, "steps");
+      row(s, 1, "weld_settled", weld_report.converged, "1");
+      row(s, 1, "compound_settle_steps", compound_report.steps, "steps");
+      row(s, 1, "compound_settled", compound_report.converged, "1");
+      row(s, 1, "weld_platen_contacts", double(state.platen_loads.size()), "points");
+      row(s, 1, "compound_platen_contacts", project_contacts, "points");
+      row(s, 1, "weld_platen_balance", std::abs(state.top_platen_force_N / P - 1.0), "1");
+      row(s, 1, "weld_cell_imbalance", state.max_cell_imbalance_N / P, "1");
+      row(s, 1, "weld_max_gap_at_holding_load", 1e3 * state.max_weld_gap_m, "mm");
+      // Elastic contact bonds carry no moment; as a bending stress 6 M / (2r)^2.
+      row(s, 1, "weld_max_bending_stress",
+          6.0 * state.max_weld_moment_N_m / (bond_width_m * bond_width_m) / 1e6, "MPa");
+      row(s, 1, "weld_change_after_1000_steps", weld_change, "1");
+      row(s, 1, "elastic_max_tension", max_tension_MPa(state.elastic), "MPa");
+      row(s, 1, "weld_max_tension", max_tension_MPa(state.weld), "MPa");
+      row(s, 1, "project_max_tension", max_tension_MPa(project), "MPa");
+      row(s, 1, "weld_vs_elastic_most_tensile_ratio", vs_elastic.most_tensile_ratio, "1");
+      row(s, 1, "weld_vs_elastic_most_tensile_error", std::abs(vs_elastic.most_tensile_ratio - 1.0),
+          "1");
+      row(s, 1, "weld_vs_elastic_same_most_tensile_bond", vs_elastic.same_most_tensile_bond, "1");
+      row(s, 1, "weld_vs_elastic_rms_force_error", vs_elastic.rms_force_error, "1");
+      row(s, 1, "weld_vs_elastic_rms_magnitude_error", vs_elastic.rms_magnitude_error, "1");
+      row(s, 1, "weld_vs_elastic_top1pct_normal_error", vs_elastic.top1pct_normal_error, "1");
+      row(s, 1, "weld_vs_project_most_tensile_ratio", vs_project.most_tensile_ratio, "1");
+      row(s, 1, "weld_vs_project_rms_force_error", vs_project.rms_force_error, "1");
+      row(s, 1, "weld_vs_project_top1pct_normal_error", vs_project.top1pct_normal_error, "1");
+      weld_histories.push_back(std::move(state));
+      project_histories.push_back(std::move(project));
+    }
+    // History: each answer after 100 iterations against the same after 20.
+    const std::string scene = fmt::format("weld_bonds_{}_vel100_vs_vel20", shape);
+    const char *s = scene.c_str();
+    const BondForceError weld = compareBondForces(weld_histories[0].weld, weld_histories[1].weld);
+    const BondForceError elastic =
+        compareBondForces(weld_histories[0].elastic, weld_histories[1].elastic);
+    const BondForceError project = compareBondForces(project_histories[0], project_histories[1]);
+    row(s, 1, "weld_rms_force_change", weld.rms_force_error, "1");
+    row(s, 1, "weld_most_tensile_ratio", weld.most_tensile_ratio, "1");
+    row(s, 1, "elastic_under_weld_loads_rms_force_change", elastic.rms_force_error, "1");
+    row(s, 1, "elastic_under_weld_loads_most_tensile_ratio", elastic.most_tensile_ratio, "1");
+    row(s, 1, "project_rms_force_change", project.rms_force_error, "1");
+    row(s, 1, "project_most_tensile_ratio", project.most_tensile_ratio, "1");
+  }
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
@@ -117,5 +224,6 @@ int main(int argc, char **argv) {
     benchBondLoads(0.12);  // about 150 clusters
     benchBondLoads(0.225); // about 550 clusters
   }
+  if (!*only || !std::strcmp(only, "weld_bonds")) benchWeldBonds();
   return 0;
 }

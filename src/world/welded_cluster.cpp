@@ -1,0 +1,478 @@
+#include "world/welded_cluster.h"
+
+#include <box2d/box2d.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <numeric>
+
+namespace rc {
+
+namespace {
+
+// Fixture user data: cell + 1 for cells, kPlatenTag + platen + 1 for platens.
+constexpr uintptr_t kPlatenTag = uintptr_t(1) << 32;
+
+BodyRef fixtureRef(b2Fixture *fixture) {
+  BodyRef ref;
+  const uintptr_t tag = fixture->GetUserData().pointer;
+  if (tag >= kPlatenTag) {
+    ref.boundary = int(tag - kPlatenTag) - 1;
+  } else {
+    ref.fragment = 0; // the whole cluster
+    ref.cell = int(tag) - 1;
+  }
+  return ref;
+}
+
+Vec2 bondTangent(const Vec2 &normal) {
+  return {normal.y(), -normal.x()};
+}
+
+Vec2 rotate(const Vec2 &v, double angle_rad) {
+  const double c = std::cos(angle_rad), s = std::sin(angle_rad);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+// The crushing set-up of crush.cpp: Box2D's unit is the cell radius, platens
+// 0.01 r clear of the rotated particle, the top one as heavy as the particle
+// and pushed with the holding load that moves it a dt^2 = settle_load_ratio r
+// per step.
+struct CrushLayout {
+  ClusterGeometry geometry;
+  Pose pose;
+  WorldDef world;
+  Vec2 bottom_centre_m, top_centre_m, platen_half_size_m;
+  double mass_kg = 0.0;
+  double hold_force_N = 0.0;
+};
+
+CrushLayout crushLayout(const WeldedCrushDef &def) {
+  CrushLayout layout;
+  layout.geometry = makeCluster(def.shape, def.diameter_m);
+  const ClusterGeometry &g = layout.geometry;
+  layout.pose = {Vec2::Zero(), def.orientation_deg * std::numbers::pi / 180.0};
+  layout.world = def.world;
+  layout.world.gravity_m_per_s2 = Vec2::Zero();
+  layout.world.scale = Scale::perCellRadius(g.cell_radius_m);
+  double y_min = std::numeric_limits<double>::infinity(), y_max = -y_min, x_sum = 0.0;
+  for (int c = 0; c < g.cellCount(); ++c) {
+    x_sum += layout.pose.toWorld(g.cell_centres_m[c]).x();
+    for (const Vec2 &corner : g.hexagonOutline_m(c)) {
+      y_min = std::min(y_min, layout.pose.toWorld(corner).y());
+      y_max = std::max(y_max, layout.pose.toWorld(corner).y());
+    }
+  }
+  const double r = g.cell_radius_m, half_thickness = 0.25 * def.diameter_m;
+  const double x_centre = x_sum / g.cellCount(), clearance = 0.01 * r;
+  layout.platen_half_size_m = Vec2(2.0 * def.diameter_m, half_thickness);
+  layout.bottom_centre_m = Vec2(x_centre, y_min - clearance - half_thickness);
+  layout.top_centre_m = Vec2(x_centre, y_max + clearance + half_thickness);
+  layout.mass_kg = def.world.density_kg_per_m3 * g.cellArea_m2() * g.cellCount();
+  const double dt = def.world.time_step_s;
+  layout.hold_force_N = def.settle_load_ratio * r * layout.mass_kg / (dt * dt);
+  return layout;
+}
+
+// rc::settle's loop, for a world that is not a World.
+template <class Stepper, class Motion, class Balanced>
+SettleReport settleSteps(Stepper &&step, const SettleCriteria &criteria, Motion &&motion,
+                         Balanced &&balanced) {
+  SettleReport report;
+  while (report.steps < criteria.max_steps) {
+    step();
+    ++report.steps;
+    if (report.steps < criteria.min_steps || report.steps % criteria.check_every != 0) continue;
+    report.motion_ratio = motion(criteria.reference_length_m);
+    if (report.motion_ratio < criteria.motion_tolerance && balanced()) {
+      report.converged = true;
+      break;
+    }
+  }
+  return report;
+}
+
+} // namespace
+
+// Collects the cell-platen impulses Box2D solved in one step (only
+// impulse->count points, as World's recorder).
+class WeldedCluster::ContactRecorder : public b2ContactListener {
+public:
+  ContactRecorder(const WorldDef &def, std::vector<ContactPoint> &out) : def_(def), out_(out) {}
+
+  void PostSolve(b2Contact *contact, const b2ContactImpulse *impulse) override {
+    const Scale &s = def_.scale;
+    const double dt = def_.time_step_s * s.box2d_time_per_second;
+    b2WorldManifold manifold;
+    contact->GetWorldManifold(&manifold);
+    const Vec2 normal(manifold.normal.x, manifold.normal.y);
+    for (int i = 0; i < impulse->count; ++i) {
+      ContactPoint point;
+      point.a = fixtureRef(contact->GetFixtureA());
+      point.b = fixtureRef(contact->GetFixtureB());
+      point.point_m = s.toMetres(manifold.points[i]);
+      point.normal = normal.normalized();
+      point.normal_force_N = s.toNewtons(impulse->normalImpulses[i] / dt);
+      point.tangent_force_N = s.toNewtons(impulse->tangentImpulses[i] / dt);
+      point.friction = contact->GetFriction();
+      point.separation_m = s.toMetres(double(manifold.separations[i]));
+      out_.push_back(point);
+    }
+  }
+
+private:
+  const WorldDef &def_;
+  std::vector<ContactPoint> &out_;
+};
+
+WeldedCluster::WeldedCluster(const ClusterGeometry &geometry, const Pose &pose, const WorldDef &def)
+    : geometry_(geometry), def_(def) {
+  const Scale &s = def_.scale;
+  world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
+  const double accel_scale =
+      s.box2d_units_per_metre / (s.box2d_time_per_second * s.box2d_time_per_second);
+  world_->SetGravity(b2Vec2(float(def_.gravity_m_per_s2.x() * accel_scale),
+                            float(def_.gravity_m_per_s2.y() * accel_scale)));
+  // As World: no sleeping (tuned for metres), no TOI sub-steps, warm starting.
+  world_->SetAllowSleeping(false);
+  world_->SetContinuousPhysics(false);
+  world_->SetWarmStarting(true);
+  recorder_ = std::make_unique<ContactRecorder>(def_, contacts_);
+  world_->SetContactListener(recorder_.get());
+  b2BodyDef anchor_def;
+  anchor_ = world_->CreateBody(&anchor_def);
+
+  for (int c = 0; c < geometry_.cellCount(); ++c) {
+    b2BodyDef body_def;
+    body_def.type = b2_dynamicBody;
+    body_def.position = s.toBox2d(pose.position_m);
+    body_def.angle = float(pose.angle_rad);
+    b2Body *body = world_->CreateBody(&body_def);
+    b2Vec2 vertices[6];
+    const auto outline = geometry_.hexagonOutline_m(c);
+    for (int k = 0; k < 6; ++k) vertices[k] = s.toBox2d(outline[k]);
+    b2PolygonShape polygon;
+    polygon.Set(vertices, 6);
+    b2FixtureDef fixture_def;
+    fixture_def.shape = &polygon;
+    fixture_def.density = float(s.toBox2dDensity(def_.density_kg_per_m3));
+    fixture_def.friction = float(def_.friction);
+    fixture_def.restitution = 0.0f;
+    // Cells of one cluster never touch each other, as in a compound body:
+    // neighbours share faces and would otherwise fight their welds.
+    fixture_def.filter.groupIndex = -1;
+    fixture_def.userData.pointer = uintptr_t(c + 1);
+    body->CreateFixture(&fixture_def);
+    cells_.push_back(body);
+  }
+  for (const BondGeometry &bond : geometry_.bonds) {
+    b2WeldJointDef weld;
+    // stiffness 0: rigid in rotation too; the linear part is rigid in 2.4.1 anyway.
+    weld.Initialize(cells_[bond.cell_a], cells_[bond.cell_b],
+                    s.toBox2d(pose.toWorld(bond.point_m)));
+    welds_.push_back(static_cast<b2WeldJoint *>(world_->CreateJoint(&weld)));
+  }
+}
+
+WeldedCluster::~WeldedCluster() {
+  world_->SetContactListener(nullptr);
+}
+
+int WeldedCluster::addPlaten(const Vec2 &centre_m, const Vec2 &half_size_m, BoundaryMotion motion,
+                             double friction, double mass_kg) {
+  const Scale &s = def_.scale;
+  const int id = int(platens_.size());
+  b2BodyDef body_def;
+  body_def.type = motion == BoundaryMotion::fixed ? b2_staticBody : b2_dynamicBody;
+  body_def.position = s.toBox2d(centre_m);
+  body_def.fixedRotation = true;
+  b2Body *body = world_->CreateBody(&body_def);
+  b2PolygonShape box;
+  box.SetAsBox(float(s.toBox2dLength(half_size_m.x())), float(s.toBox2dLength(half_size_m.y())));
+  b2FixtureDef fixture_def;
+  fixture_def.shape = &box;
+  fixture_def.friction = float(friction);
+  const double area_box2d =
+      4.0 * s.toBox2dLength(half_size_m.x()) * s.toBox2dLength(half_size_m.y());
+  fixture_def.density =
+      motion == BoundaryMotion::fixed ? 0.0f : float(mass_kg * s.box2d_mass_per_kg / area_box2d);
+  fixture_def.userData.pointer = kPlatenTag + uintptr_t(id + 1);
+  body->CreateFixture(&fixture_def);
+  if (motion == BoundaryMotion::force_controlled) {
+    b2PrismaticJointDef slide;
+    slide.Initialize(anchor_, body, body->GetPosition(), b2Vec2(0.0f, 1.0f));
+    world_->CreateJoint(&slide);
+  }
+  platens_.push_back(body);
+  platen_force_N_.push_back(0.0);
+  return id;
+}
+
+void WeldedCluster::setPlatenForce(int platen, double force_y_N) {
+  platen_force_N_.at(platen) = force_y_N;
+}
+
+void WeldedCluster::setCellForce(int cell, const Vec2 &force_N, const Vec2 &point_m) {
+  for (AppliedForce &applied : cell_forces_)
+    if (applied.cell == cell) {
+      applied = {cell, force_N, point_m};
+      return;
+    }
+  cell_forces_.push_back({cell, force_N, point_m});
+}
+
+void WeldedCluster::step() {
+  const Scale &s = def_.scale;
+  for (std::size_t i = 0; i < platens_.size(); ++i)
+    if (platens_[i]->GetType() == b2_dynamicBody)
+      platens_[i]->ApplyForceToCenter(b2Vec2(0.0f, float(s.toBox2dForce(platen_force_N_[i]))),
+                                      true);
+  for (const AppliedForce &applied : cell_forces_)
+    cells_[applied.cell]->ApplyForce(b2Vec2(float(s.toBox2dForce(applied.force_N.x())),
+                                            float(s.toBox2dForce(applied.force_N.y()))),
+                                     s.toBox2d(applied.point_m), true);
+  // Damping before the step, as World::step: Box2D's own would pass on only
+  // F / (1 + c dt) of every load.
+  const double dt = def_.time_step_s;
+  const float linear_keep = float(1.0 / (1.0 + dt * def_.linear_damping_per_s));
+  const float angular_keep = float(1.0 / (1.0 + dt * def_.angular_damping_per_s));
+  for (b2Body *body : cells_) {
+    body->SetLinearVelocity(linear_keep * body->GetLinearVelocity());
+    body->SetAngularVelocity(angular_keep * body->GetAngularVelocity());
+  }
+  contacts_.clear();
+  world_->Step(float(dt * s.box2d_time_per_second), def_.velocity_iterations,
+               def_.position_iterations);
+}
+
+std::vector<BondForce> WeldedCluster::bondForces() const {
+  const Scale &s = def_.scale;
+  const float inv_dt = float(1.0 / (def_.time_step_s * s.box2d_time_per_second));
+  std::vector<BondForce> forces(welds_.size());
+  for (std::size_t i = 0; i < welds_.size(); ++i) {
+    const BondGeometry &bond = geometry_.bonds[i];
+    // The reaction is the force on body B (cell_b), world frame; cell_b's body
+    // frame is the particle frame. Tension pulls cell_b back towards cell_a,
+    // so the bond force is minus the reaction (bond_network.h convention).
+    const Vec2 on_b = s.toNewtons(welds_[i]->GetReactionForce(inv_dt));
+    const Vec2 on_b_particle = rotate(on_b, -double(cells_[bond.cell_b]->GetAngle()));
+    forces[i].normal_N = -on_b_particle.dot(bond.normal);
+    forces[i].shear_N = -on_b_particle.dot(bondTangent(bond.normal));
+  }
+  return forces;
+}
+
+std::vector<double> WeldedCluster::bondMoments_N_m() const {
+  const Scale &s = def_.scale;
+  const float inv_dt = float(1.0 / (def_.time_step_s * s.box2d_time_per_second));
+  std::vector<double> moments;
+  // Force times length: N per m over Box2D's force and length units.
+  for (const b2WeldJoint *weld : welds_)
+    moments.push_back(s.toMetres(s.toNewtons(double(weld->GetReactionTorque(inv_dt)))));
+  return moments;
+}
+
+std::vector<CellLoad> WeldedCluster::platenLoads() const {
+  const Scale &s = def_.scale;
+  std::vector<CellLoad> loads;
+  for (const ContactPoint &contact : contacts_) {
+    const Vec2 tangent(contact.normal.y(), -contact.normal.x());
+    const Vec2 on_b = contact.normal_force_N * contact.normal + contact.tangent_force_N * tangent;
+    auto add = [&](const BodyRef &side, const Vec2 &force) {
+      if (side.cell < 0) return;
+      const b2Body *body = cells_[side.cell];
+      const double angle = double(body->GetAngle());
+      const Vec2 origin = s.toMetres(body->GetPosition());
+      loads.push_back({side.cell, rotate(force, -angle), rotate(contact.point_m - origin, -angle)});
+    };
+    add(contact.b, on_b);
+    add(contact.a, -on_b);
+  }
+  return loads;
+}
+
+double WeldedCluster::maxStepMotionRatio(double reference_length_m) const {
+  const Scale &s = def_.scale;
+  const double dt = def_.time_step_s * s.box2d_time_per_second;
+  double largest = 0.0;
+  for (const b2Body *body = world_->GetBodyList(); body; body = body->GetNext()) {
+    if (body->GetType() != b2_dynamicBody) continue;
+    const double motion =
+        (double(body->GetLinearVelocity().Length()) +
+         std::abs(double(body->GetAngularVelocity())) * s.toBox2dLength(reference_length_m)) *
+        dt;
+    largest = std::max(largest, s.toMetres(motion) / reference_length_m);
+  }
+  return largest;
+}
+
+double WeldedCluster::maxWeldGap_m() const {
+  double largest = 0.0;
+  for (const b2WeldJoint *weld : welds_)
+    largest = std::max(largest, double((weld->GetAnchorB() - weld->GetAnchorA()).Length()));
+  return def_.scale.toMetres(largest);
+}
+
+Vec2 WeldedCluster::platenPosition_m(int platen) const {
+  return def_.scale.toMetres(platens_.at(platen)->GetPosition());
+}
+
+WeldedCrush::WeldedCrush(const WeldedCrushDef &def) : def_(def) {
+  const CrushLayout layout = crushLayout(def_);
+  cluster_ = std::make_unique<WeldedCluster>(layout.geometry, layout.pose, layout.world);
+  bottom_ = cluster_->addPlaten(layout.bottom_centre_m, layout.platen_half_size_m,
+                                BoundaryMotion::fixed, def_.platen_friction);
+  top_ =
+      cluster_->addPlaten(layout.top_centre_m, layout.platen_half_size_m,
+                          BoundaryMotion::force_controlled, def_.platen_friction, layout.mass_kg);
+  hold_force_N_ = layout.hold_force_N;
+  cluster_->setPlatenForce(top_, -hold_force_N_);
+  def_.settle.reference_length_m = layout.geometry.cell_radius_m;
+}
+
+SettleReport WeldedCrush::settle() {
+  WeldedCluster &cluster = *cluster_;
+  return settleSteps([&] { cluster.step(); }, def_.settle,
+                     [&](double length_m) { return cluster.maxStepMotionRatio(length_m); },
+                     [&] {
+                       const double carried = boundaryContactForce_N(cluster.contacts(), top_).y();
+                       return std::abs(carried - hold_force_N_) < 1e-3 * hold_force_N_;
+                     });
+}
+
+void WeldedCrush::step(int steps) {
+  for (int i = 0; i < steps; ++i) cluster_->step();
+}
+
+WeldedCrushState WeldedCrush::state() const {
+  // Box2D carries the crushing test's small holding load (a dt^2 = 0.002 r):
+  // at the real load a particle of real density would travel 1e5 r per step.
+  // Rigid statics is homogeneous in the load, so everything read is scaled by
+  // P / holding load, as crush.cpp normalises to unit load.
+  const double factor = def_.load_N_per_m / hold_force_N_;
+  WeldedCrushState state;
+  state.weld = cluster_->bondForces();
+  for (BondForce &f : state.weld) {
+    f.normal_N *= factor;
+    f.shear_N *= factor;
+  }
+  state.platen_loads = cluster_->platenLoads();
+  for (CellLoad &load : state.platen_loads) load.force_N *= factor;
+  state.top_platen_force_N = factor * boundaryContactForce_N(cluster_->contacts(), top_).y();
+  state.bottom_platen_force_N = -factor * boundaryContactForce_N(cluster_->contacts(), bottom_).y();
+
+  // Like for like: the elastic network of the whole cluster under the very
+  // platen loads the welded cells carry, so the two force sets differ only in
+  // how the redundant bonds split the same external load. (The compound body's
+  // own min-energy contacts would add a second difference, the contact split.)
+  const ClusterGeometry &g = cluster_->geometry();
+  std::vector<int> cells(g.cellCount()), bonds(g.bonds.size());
+  std::iota(cells.begin(), cells.end(), 0);
+  std::iota(bonds.begin(), bonds.end(), 0);
+  const BondNetwork network(g, cells, bonds, def_.bond);
+  state.elastic = network.solve(state.platen_loads);
+
+  // Statics of every cell: weld forces (on cell_b -(Fn n + Fs t), on cell_a
+  // the opposite) plus its platen loads.
+  std::vector<Vec2> net(g.cellCount(), Vec2::Zero());
+  for (std::size_t i = 0; i < g.bonds.size(); ++i) {
+    const BondGeometry &b = g.bonds[i];
+    const Vec2 on_b =
+        -(state.weld[i].normal_N * b.normal + state.weld[i].shear_N * bondTangent(b.normal));
+    net[b.cell_b] += on_b;
+    net[b.cell_a] -= on_b;
+  }
+  for (const CellLoad &load : state.platen_loads) net[load.cell] += load.force_N;
+  for (const Vec2 &f : net)
+    state.max_cell_imbalance_N = std::max(state.max_cell_imbalance_N, f.norm());
+  state.max_weld_gap_m = cluster_->maxWeldGap_m();
+  for (double m : cluster_->bondMoments_N_m())
+    state.max_weld_moment_N_m = std::max(state.max_weld_moment_N_m, factor * std::abs(m));
+  return state;
+}
+
+CompoundCrush::CompoundCrush(const WeldedCrushDef &def) : def_(def) {
+  CrushLayout layout = crushLayout(def_);
+  def_.world = layout.world;
+  world_ = std::make_unique<World>(layout.world);
+  Particle particle;
+  particle.crack_half_length_m.assign(layout.geometry.bonds.size(), 0.0);
+  particle.bond_intact.assign(layout.geometry.bonds.size(), 1);
+  particle.geometry = layout.geometry;
+  world_->addParticle(std::move(particle), layout.pose);
+  bottom_ = world_->addBoundary(layout.bottom_centre_m, layout.platen_half_size_m,
+                                BoundaryMotion::fixed, def_.platen_friction);
+  top_ =
+      world_->addBoundary(layout.top_centre_m, layout.platen_half_size_m,
+                          BoundaryMotion::force_controlled, def_.platen_friction, layout.mass_kg);
+  hold_force_N_ = layout.hold_force_N;
+  world_->setBoundaryForce(top_, -hold_force_N_);
+  def_.settle.reference_length_m = layout.geometry.cell_radius_m;
+}
+
+SettleReport CompoundCrush::settle() {
+  return rc::settle(*world_, def_.settle, [&] {
+    const double carried = boundaryContactForce_N(world_->contacts(), top_).y();
+    return std::abs(carried - hold_force_N_) < 1e-3 * hold_force_N_;
+  });
+}
+
+std::vector<BondForce> CompoundCrush::bondForces() {
+  BondLoadSolver solver(def_.bond);
+  const std::vector<ContactPoint> contacts =
+      contactForces(BondLoadModel::min_energy, *world_, world_->contacts(), def_.contact, &solver);
+  const double carried = boundaryContactForce_N(contacts, top_).y();
+  std::vector<BondForce> forces(world_->particle(0).geometry.bonds.size());
+  if (!(carried > 0.0)) return forces;
+  for (const FragmentBondForces &fragment :
+       solver.solve(*world_, contacts, def_.load_N_per_m / carried, 0.0))
+    for (std::size_t i = 0; i < fragment.bonds.size(); ++i)
+      forces[fragment.bonds[i]] = fragment.forces[i];
+  return forces;
+}
+
+BondForceError compareBondForces(const std::vector<BondForce> &reference,
+                                 const std::vector<BondForce> &other) {
+  BondForceError error;
+  const std::size_t n = reference.size();
+  if (n == 0 || other.size() != n) return error;
+  auto most_tensile = [](const std::vector<BondForce> &forces) {
+    return std::size_t(std::max_element(forces.begin(), forces.end(),
+                                        [](const BondForce &x, const BondForce &y) {
+                                          return x.normal_N < y.normal_N;
+                                        }) -
+                       forces.begin());
+  };
+  const std::size_t ref_top = most_tensile(reference), other_top = most_tensile(other);
+  error.most_tensile_ratio = other[other_top].normal_N / reference[ref_top].normal_N;
+  error.same_most_tensile_bond = ref_top == other_top;
+
+  double sum_ref = 0.0, sum_diff = 0.0, sum_magnitude = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 f_ref(reference[i].normal_N, reference[i].shear_N);
+    const Vec2 f(other[i].normal_N, other[i].shear_N);
+    sum_ref += f_ref.squaredNorm();
+    sum_diff += (f - f_ref).squaredNorm();
+    sum_magnitude += std::pow(f.norm() - f_ref.norm(), 2);
+  }
+  error.rms_force_error = std::sqrt(sum_diff / sum_ref);
+  error.rms_magnitude_error = std::sqrt(sum_magnitude / sum_ref);
+
+  // The top 1 % as bench bond_loads counts it: n / 100 bonds, at least one.
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return reference[x].normal_N != reference[y].normal_N
+               ? reference[x].normal_N > reference[y].normal_N
+               : x < y;
+  });
+  order.resize(std::max<std::size_t>(1, n / 100));
+  for (std::size_t i : order)
+    error.top1pct_normal_error = std::max(
+        error.top1pct_normal_error, std::abs(other[i].normal_N / reference[i].normal_N - 1.0));
+  return error;
+}
+
+} // namespace rc
