@@ -56,7 +56,8 @@ TEST(Oedometer, TinySpecimenRunsWithPhysicalInvariants) {
     EXPECT_LT(row.max_overlap_m, 0.05 * r_min) << i;
     // The servo holds the stress at each equilibrium within the force tolerance
     // (10x for the rows where the step cap stopped the equilibrium first).
-    EXPECT_NEAR(row.platen_stress_Pa, def.stress_Pa, 10 * def.force_tolerance * def.stress_Pa) << i;
+    EXPECT_NEAR(row.platen_stress_Pa, def.stress_Pa, 10 * def.relax.force_tolerance * def.stress_Pa)
+        << i;
   }
   // Failures: K_e reached K_c, and every subcritical one after some creep time.
   for (const FailureRow &f : r.failures) {

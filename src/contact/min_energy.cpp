@@ -87,6 +87,8 @@ MinEnergyResult solveMinEnergy(const EnergyProblem &problem, const MinEnergySett
         {force_ref, b.external_force_N.norm(), std::abs(b.external_moment_N_m) / length_ref});
   if (force_ref == 0.0 || contact_count == 0) {
     result.converged = true; // nothing loads the contacts: all forces are zero
+    for (const EnergyBody &b : problem.bodies)
+      result.body_residual_N.push_back(b.external_force_N.norm());
     return result;
   }
 
@@ -320,10 +322,17 @@ MinEnergyResult solveMinEnergy(const EnergyProblem &problem, const MinEnergySett
   }
   const Eigen::VectorXd residual = qp.equilibrium * x - qp.rhs;
   result.equilibrium_residual = rows ? residual.lpNorm<Eigen::Infinity>() : 0.0;
-  for (std::size_t k = 0; k < problem.bodies.size(); ++k)
-    if (!touched[k] && problem.bodies[k].external_force_N.norm() > 0.0)
-      result.equilibrium_residual = std::max(result.equilibrium_residual,
-                                             problem.bodies[k].external_force_N.norm() / force_ref);
+  result.body_residual_N.assign(problem.bodies.size(), 0.0);
+  for (std::size_t k = 0; k < problem.bodies.size(); ++k) {
+    double &body = result.body_residual_N[k];
+    if (!touched[k]) {
+      body = problem.bodies[k].external_force_N.norm();
+      result.equilibrium_residual = std::max(result.equilibrium_residual, body / force_ref);
+      continue;
+    }
+    for (int row : {row_fx[k], row_fy[k], row_m[k]})
+      if (row >= 0) body = std::max(body, std::abs(residual[row]) * force_ref);
+  }
   return result;
 }
 

@@ -75,6 +75,10 @@ struct MinEnergyResult {
   /// relative to the largest external load: ~ softness where statics is
   /// feasible, O(1) where no contact forces can balance a body.
   double equilibrium_residual = 0.0;
+  /// Per body, the same imbalance in N per m (the largest of its force rows
+  /// and its moment over the mean lever arm): what no admissible contact
+  /// forces can balance, so the body must move.
+  std::vector<double> body_residual_N;
   int contacts_on_cone = 0; ///< sliding-limit contacts (associated friction)
   int contacts_open = 0;    ///< f_n = 0
 };

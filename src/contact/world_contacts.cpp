@@ -30,15 +30,15 @@ const char *toString(BondLoadModel model) {
   return "min_energy";
 }
 
-std::vector<ContactPoint> minEnergyContactForces(const World &world,
-                                                 const std::vector<ContactPoint> &contacts,
-                                                 const ContactStiffness &stiffness,
-                                                 BondLoadSolver *fragment_compliance,
-                                                 MinEnergyResult *report) {
+std::vector<ContactPoint>
+minEnergyContactForces(const World &world, const std::vector<ContactPoint> &contacts,
+                       const ContactStiffness &stiffness, BondLoadSolver *fragment_compliance,
+                       MinEnergyResult *report, WorldImbalance *imbalance) {
   const Vec2 gravity = world.def().gravity_m_per_s2;
   EnergyProblem problem;
   std::vector<int> fragment_body(world.fragments().size(), -1);
   for (int id : world.aliveFragments()) {
+    if (world.isHeld(id)) continue;
     fragment_body[id] = int(problem.bodies.size());
     EnergyBody body;
     body.centre_m = world.fragmentCentre_m(id);
@@ -47,7 +47,7 @@ std::vector<ContactPoint> minEnergyContactForces(const World &world,
   }
   std::vector<int> boundary_body(world.boundaryCount(), -1); // fixed ones are ground
   for (int b = 0; b < world.boundaryCount(); ++b) {
-    if (!world.boundaryIsForceControlled(b)) continue;
+    if (!world.boundaryIsForceControlled(b) || world.boundaryIsHeld(b)) continue;
     boundary_body[b] = int(problem.bodies.size());
     EnergyBody body;
     body.centre_m = world.boundaryPosition_m(b);
@@ -61,10 +61,15 @@ std::vector<ContactPoint> minEnergyContactForces(const World &world,
     return ref.fragment >= 0 ? fragment_body[ref.fragment] : boundary_body[ref.boundary];
   };
   std::vector<double> start_normal, start_tangent;
-  for (const ContactPoint &c : contacts) {
+  // Index in the problem per contact point; -1 between two ground bodies.
+  std::vector<int> problem_index(contacts.size(), -1);
+  for (std::size_t i = 0; i < contacts.size(); ++i) {
+    const ContactPoint &c = contacts[i];
     EnergyContact contact;
     contact.body_a = bodyOf(c.a);
     contact.body_b = bodyOf(c.b);
+    if (contact.body_a < 0 && contact.body_b < 0) continue;
+    problem_index[i] = int(problem.contacts.size());
     contact.point_m = c.point_m;
     contact.normal = c.normal;
     contact.friction = c.friction;
@@ -80,13 +85,16 @@ std::vector<ContactPoint> minEnergyContactForces(const World &world,
     std::vector<std::vector<CellLoad>> unit_loads(world.fragments().size());
     for (std::size_t i = 0; i < contacts.size(); ++i) {
       const ContactPoint &c = contacts[i];
+      if (problem_index[i] < 0) continue;
       const Vec2 tangent(c.normal.y(), -c.normal.x());
       for (const auto &[ref, sign] : {std::pair{c.a, -1.0}, std::pair{c.b, 1.0}}) {
-        if (ref.fragment < 0 || world.fragments()[ref.fragment].bonds.empty()) continue;
+        if (ref.fragment < 0 || fragment_body[ref.fragment] < 0 ||
+            world.fragments()[ref.fragment].bonds.empty())
+          continue;
         const Pose pose = world.fragmentPose(ref.fragment);
         for (int component = 0; component < 2; ++component) {
           EnergyCompliance &block = by_fragment[ref.fragment];
-          block.contact.push_back(int(i));
+          block.contact.push_back(problem_index[i]);
           block.component.push_back(component);
           block.sign.push_back(sign);
           const Vec2 direction = component == 0 ? c.normal : tangent;
@@ -105,8 +113,19 @@ std::vector<ContactPoint> minEnergyContactForces(const World &world,
   const MinEnergyResult result = solveMinEnergy(problem, {}, start_normal, start_tangent);
   std::vector<ContactPoint> out = contacts;
   for (std::size_t i = 0; i < out.size(); ++i) {
-    out[i].normal_force_N = result.normal_force_N[i];
-    out[i].tangent_force_N = result.tangent_force_N[i];
+    if (problem_index[i] < 0) continue;
+    out[i].normal_force_N = result.normal_force_N[problem_index[i]];
+    out[i].tangent_force_N = result.tangent_force_N[problem_index[i]];
+  }
+  if (imbalance) {
+    imbalance->fragment_N.assign(world.fragments().size(), 0.0);
+    imbalance->boundary_N.assign(world.boundaryCount(), 0.0);
+    for (std::size_t f = 0; f < fragment_body.size(); ++f)
+      if (fragment_body[f] >= 0)
+        imbalance->fragment_N[f] = result.body_residual_N[fragment_body[f]];
+    for (int b = 0; b < world.boundaryCount(); ++b)
+      if (boundary_body[b] >= 0)
+        imbalance->boundary_N[b] = result.body_residual_N[boundary_body[b]];
   }
   if (report) *report = result;
   return out;

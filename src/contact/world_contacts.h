@@ -27,18 +27,27 @@ struct ContactStiffness {
   double shear_N_per_m = 1.5e8;
 };
 
+/// What no admissible contact forces balance, per body of a world, N per m
+/// (min_energy.h body_residual_N): a body above a small tolerance must move.
+struct WorldImbalance {
+  std::vector<double> fragment_N; ///< by fragment id; 0 for dead and held fragments
+  std::vector<double> boundary_N; ///< by boundary id; 0 for fixed and held ones
+};
+
 /// Replaces the forces of the contact points (same points) by the minimum-energy
 /// forces: every alive fragment and every force-controlled boundary balanced
 /// under gravity and the applied boundary forces; fixed boundaries are ground.
 /// Force-controlled boundaries slide vertically: only their F_y row counts.
 /// With fragment_compliance, each fragment's bond network adds its compliance
 /// between its contact points (the Schur complement of its elastic solve), so
-/// the forces are those of elastic fragments on contact springs.
+/// the forces are those of elastic fragments on contact springs. Held
+/// fragments and boundaries (World::hold) are ground, like fixed boundaries.
 std::vector<ContactPoint> minEnergyContactForces(const World &world,
                                                  const std::vector<ContactPoint> &contacts,
                                                  const ContactStiffness &stiffness,
                                                  BondLoadSolver *fragment_compliance = nullptr,
-                                                 MinEnergyResult *report = nullptr);
+                                                 MinEnergyResult *report = nullptr,
+                                                 WorldImbalance *imbalance = nullptr);
 
 /// Per pair of bodies, the contact points' forces replaced by the minimum-norm
 /// set with the same net force and moment (cuts locked-in squeeze between two

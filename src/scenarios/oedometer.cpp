@@ -8,6 +8,7 @@
 #include "record/pvd.h"
 #include "record/snapshot_tables.h"
 #include "record/vtk.h"
+#include "relax/relaxation.h"
 #include "scenarios/params.h"
 #include "units/random.h"
 
@@ -64,6 +65,8 @@ private:
   long prepare();
   long loadTo(double stress_Pa);
   long settleEquilibrium();
+  long relaxAfterFailures();
+  void probeDefect(const RelaxReport &fast, double strain_before);
   std::vector<CrackEvaluation> evaluate();
   void fail(const CrackEvaluation &crack, double time_s, const char *kind);
   void record(const char *kind, long steps, const std::vector<CrackEvaluation> &cracks,
@@ -83,6 +86,9 @@ private:
   const OedometerDef &def_;
   Rng rng_;
   std::unique_ptr<World> world_;
+  std::unique_ptr<Relaxer> relaxer_;
+  std::unique_ptr<Relaxer> reference_relaxer_; ///< the defect probe's (bench), if asked for
+  std::vector<ContactPoint> relaxed_forces_;   ///< min-energy forces of the last relaxation, if any
   BondLoadSolver bond_loads_;
   OedometerResult result_;
   int top_ = -1;
@@ -168,6 +174,22 @@ void OedometerTest::build() {
   top_ = world_->addBoundary({W / 2, region_height_m + 1e-3 + top_half_thickness_m_},
                              {W / 2 - 2.5e-4, top_half_thickness_m_},
                              BoundaryMotion::force_controlled, def_.wall_friction, specimen_mass);
+
+  RelaxDef relax = def_.relax;
+  relax.reference_length_m = min_cell_radius_m_;
+  relax.stress_Pa = def_.stress_Pa;
+  relax.stiffness = def_.contact;
+  relaxer_ = std::make_unique<Relaxer>(*world_, relax,
+                                       PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
+  if (def_.probe_defect) {
+    RelaxDef reference = relax;
+    reference.profile = RelaxProfile::reference;
+    reference.strain_tolerance /= 10.0;
+    reference.force_tolerance /= 10.0;
+    reference.max_settle_steps *= 5;
+    reference_relaxer_ = std::make_unique<Relaxer>(
+        *world_, reference, PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
+  }
 }
 
 std::vector<OedometerTest::PlacedParticle> OedometerTest::drawSpecimen(double &region_height_m) {
@@ -228,35 +250,108 @@ std::vector<OedometerTest::PlacedParticle> OedometerTest::drawSpecimen(double &r
 
 long OedometerTest::settleEquilibrium() {
   const auto start = Clock::now();
-  SettleCriteria criteria;
-  criteria.reference_length_m = min_cell_radius_m_;
-  criteria.motion_tolerance = 1e300; // rattlers must not stall it: the criteria below decide
-  criteria.min_steps = 2 * def_.check_every;
-  criteria.max_steps = def_.max_settle_steps;
-  criteria.check_every = def_.check_every;
-  double last_gap = gap_m();
-  const double reference = result_.initial_height_m > 0.0 ? result_.initial_height_m : last_gap;
-  const SettleReport report = settle(*world_, criteria, [&] {
-    const double gap = gap_m();
-    // Paper: strain increment over the accumulated strain below 1e-3 (the
-    // accumulated strain floored at 1e-4 so a fresh specimen can settle).
-    const double increment = std::abs(gap - last_gap) / reference;
-    const double accumulated = std::max(std::abs(reference - gap) / reference, 1e-4);
-    last_gap = gap;
-    const double carried = boundaryContactForce_N(world_->contacts(), top_).y();
-    return increment < def_.strain_tolerance * accumulated &&
-           std::abs(carried - applied_force_N_) < def_.force_tolerance * applied_force_N_;
-  });
+  relaxer_->setAppliedForce(applied_force_N_);
+  relaxer_->setReferenceHeight(result_.initial_height_m);
+  const RelaxReport report = relaxer_->settleAll();
   if (!report.converged) ++result_.warnings_step_cap;
+  relaxed_forces_.clear();
   result_.time_settling_s += secondsSince(start);
   return report.steps;
 }
 
+// After the splits of one event: the relaxation profile decides what moves.
+long OedometerTest::relaxAfterFailures() {
+  const auto start = Clock::now();
+  relaxer_->setAppliedForce(applied_force_N_);
+  relaxer_->setReferenceHeight(result_.initial_height_m);
+  const double strain_before = (result_.initial_height_m - gap_m()) / result_.initial_height_m;
+  RelaxReport report = relaxer_->relaxAfterChange();
+  if (!report.converged) ++result_.warnings_step_cap;
+  RelaxCounts &counts = result_.relax_counts;
+  ++counts.events;
+  counts.skipped += report.skipped;
+  const bool local = !report.skipped && !report.global_fallback && report.rounds > 0;
+  counts.local += local;
+  counts.global += report.global_fallback || (!report.skipped && report.rounds == 0);
+  if (local) {
+    counts.region_fragments_max = std::max(counts.region_fragments_max, report.region_fragments);
+    counts.region_fragments_sum += report.region_fragments;
+  }
+  counts.rounds += report.rounds;
+  relaxed_forces_ = std::move(report.forces);
+  result_.time_settling_s += secondsSince(start);
+  if (reference_relaxer_) probeDefect(report, strain_before);
+  return report.steps;
+}
+
+// Equilibrium defect (bench): continue the relaxed state with the reference
+// settle and record what still changes. The run goes on from the reference
+// state, so each row measures one relaxation from a well-settled start.
+void OedometerTest::probeDefect(const RelaxReport &fast, double strain_before) {
+  auto strain = [&] { return (result_.initial_height_m - gap_m()) / result_.initial_height_m; };
+  auto nextLife_s = [&](const std::vector<CrackEvaluation> &cracks) {
+    std::vector<LoadedCrack> loaded;
+    for (const CrackEvaluation &c : cracks)
+      loaded.push_back({c.half_length_m, c.mts.equivalent_Pa_sqrt_m});
+    return nextCreepJump(def_.crack, loaded).jump_s;
+  };
+  if (world_->contacts().empty()) return;
+  const double strain_fast = strain();
+  const std::vector<CrackEvaluation> before = evaluate();
+  reference_relaxer_->setAppliedForce(applied_force_N_);
+  reference_relaxer_->setReferenceHeight(result_.initial_height_m);
+  const RelaxReport reference = reference_relaxer_->settleAll();
+  const std::vector<CrackEvaluation> after = evaluate();
+  DefectRow row;
+  row.event = int(result_.failures.size());
+  row.skipped = fast.skipped;
+  row.rounds = fast.rounds;
+  row.global = fast.global_fallback;
+  row.steps = fast.steps;
+  row.reference_steps = reference.steps;
+  row.event_strain = strain_fast - strain_before;
+  row.reference_strain = strain() - strain_fast;
+  // Top 1 % of the cracks by K_e in the relaxed state, matched by particle and bond.
+  std::map<std::pair<int, int>, double> ke_after;
+  for (const CrackEvaluation &c : after)
+    ke_after[{c.particle, c.bond}] = c.mts.equivalent_Pa_sqrt_m;
+  std::vector<const CrackEvaluation *> top;
+  for (const CrackEvaluation &c : before) top.push_back(&c);
+  std::sort(top.begin(), top.end(), [](const auto *a, const auto *b) {
+    return a->mts.equivalent_Pa_sqrt_m > b->mts.equivalent_Pa_sqrt_m;
+  });
+  top.resize(std::min(top.size(), std::max<std::size_t>(1, top.size() / 100)));
+  std::vector<double> change;
+  for (const CrackEvaluation *c : top) {
+    const auto it = ke_after.find({c->particle, c->bond});
+    const double ke = it == ke_after.end() ? 0.0 : it->second;
+    if (c->mts.equivalent_Pa_sqrt_m > 0.0)
+      change.push_back(std::abs(ke / c->mts.equivalent_Pa_sqrt_m - 1.0));
+  }
+  std::sort(change.begin(), change.end());
+  if (!change.empty()) {
+    row.top_ke_change_median = change[change.size() / 2];
+    row.top_ke_change_max = change.back();
+  }
+  const double life_before = nextLife_s(before), life_after = nextLife_s(after);
+  row.next_life_change_decades = std::isfinite(life_before) && std::isfinite(life_after)
+                                     ? std::log10(life_after / life_before)
+                                     : std::nan("");
+  result_.defects.push_back(row);
+  relaxed_forces_.clear();
+}
+
 std::vector<CrackEvaluation> OedometerTest::evaluate() {
   auto start = Clock::now();
-  std::vector<ContactPoint> contacts = world_->contacts();
-  contacts = contactForces(def_.bond_load, *world_, contacts, def_.contact,
-                           def_.fragment_compliance ? &bond_loads_ : nullptr);
+  std::vector<ContactPoint> contacts;
+  // The relaxation's last check solved the same problem at the same geometry.
+  if (def_.bond_load == BondLoadModel::min_energy && !def_.fragment_compliance &&
+      !relaxed_forces_.empty())
+    contacts = std::move(relaxed_forces_);
+  else
+    contacts = contactForces(def_.bond_load, *world_, world_->contacts(), def_.contact,
+                             def_.fragment_compliance ? &bond_loads_ : nullptr);
+  relaxed_forces_.clear();
   result_.time_contacts_s += secondsSince(start);
   start = Clock::now();
   const std::vector<FragmentBondForces> forces = bond_loads_.solve(*world_, contacts, 1.0, 1.0);
@@ -487,7 +582,7 @@ OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn 
       return a->mts.equivalent_Pa_sqrt_m > b->mts.equivalent_Pa_sqrt_m;
     });
     for (const CrackEvaluation *c : critical) fail(*c, time_s, "critical");
-    const long event_steps = settleEquilibrium();
+    const long event_steps = relaxAfterFailures();
     current = evaluate();
     record("critical", event_steps, current, time_s);
     periodicSnapshot(vtk_dir, time_s);
@@ -531,7 +626,7 @@ OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn 
       break;
     }
     fail(cracks[jump.crack], time_s, "subcritical");
-    const long event_steps = settleEquilibrium();
+    const long event_steps = relaxAfterFailures();
     cracks = evaluate();
     record("subcritical", event_steps, cracks, time_s);
     periodicSnapshot(vtk_dir, time_s);

@@ -14,6 +14,7 @@
 #include "fracture/fragment_sizes.h"
 #include "geometry/cluster.h"
 #include "geometry/grading.h"
+#include "relax/relaxation.h"
 
 #include <cstdint>
 #include <functional>
@@ -56,10 +57,10 @@ struct OedometerDef {
   double step_ratio = 0.002;                   ///< a dt^2 / r_min at the creep stress
   double damping_per_step = 0.05;              ///< velocity lost per step, at the test stresses
   double preparation_damping_per_step = 0.002; ///< while depositing: light, or particles float down
-  double strain_tolerance = 1e-3;              ///< paper: strain increment / accumulated strain
-  double force_tolerance = 1e-3;               ///< platen: |contact force - applied| / applied
-  int check_every = 50;                        ///< steps between equilibrium checks
-  int max_settle_steps = 20000;                ///< cap per equilibrium, with a warning
+  RelaxDef relax; ///< equilibrium criteria and strategy (profile); scene fields set by the run
+  /// Bench: after every failure's relaxation, settle on with the reference
+  /// criteria and record what still changes (OedometerResult::defects).
+  bool probe_defect = false;
   int velocity_iterations = 20;
   int position_iterations = 8;
 };
@@ -96,6 +97,31 @@ struct FailureRow {
   int pieces = 0;
 };
 
+/// How the failures' relaxations went (default profile: most need no settle).
+struct RelaxCounts {
+  int events = 0;  ///< relaxations after failures
+  int skipped = 0; ///< admissible as split: no step
+  int local = 0;   ///< neighbourhood settles only
+  int global = 0;  ///< whole specimen (reference profile, or a neighbourhood that kept growing)
+  int rounds = 0;  ///< neighbourhood settles in all
+  int region_fragments_max = 0; ///< of the neighbourhood-only relaxations
+  long region_fragments_sum = 0;
+};
+
+/// One row of the equilibrium-defect probe: a failure's relaxation, continued
+/// with the reference settle.
+struct DefectRow {
+  int event = 0; ///< failures so far
+  bool skipped = false, global = false;
+  int rounds = 0;
+  long steps = 0, reference_steps = 0;
+  double event_strain = 0.0;     ///< platen strain of the relaxation itself
+  double reference_strain = 0.0; ///< what the reference settle added
+  double top_ke_change_median = 0.0, top_ke_change_max = 0.0; ///< top 1 % cracks, relative
+  double next_life_change_decades =
+      0.0; ///< log10 of the next failure's remaining life, after / before
+};
+
 struct OedometerResult {
   int particles = 0;
   int cells = 0;
@@ -107,9 +133,11 @@ struct OedometerResult {
   double end_time_s = 0.0;
   std::string stop_reason;
   int warnings_step_cap = 0;
+  RelaxCounts relax_counts;
   double time_settling_s = 0.0, time_contacts_s = 0.0, time_bonds_s = 0.0, time_cracks_s = 0.0;
   std::vector<CreepRow> creep;
   std::vector<FailureRow> failures;
+  std::vector<DefectRow> defects;                 ///< with OedometerDef::probe_defect
   std::vector<FragmentRecord> fragments_prepared; ///< after preparation
   std::vector<FragmentRecord> fragments_final;    ///< at the end
 };

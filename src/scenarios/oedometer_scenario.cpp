@@ -89,15 +89,33 @@ std::vector<ParamSpec> oedometerParams() {
                   0.9),
       numberParam("numerics.damping_per_step", "", "velocity lost per step", d.damping_per_step,
                   0.0, 0.9),
+      choiceParam("numerics.profile",
+                  "default: after a failure, no settle where every body stays balanced, else "
+                  "Box2D relaxes the unbalanced bodies' neighbourhood (growing), checked over the "
+                  "whole specimen; global: the whole specimen after every failure (the paper's "
+                  "criterion); reference: as global with tolerances / 10 and step cap x 5",
+                  "default", {"default", "global", "reference"}),
       numberParam("numerics.strain_tolerance", "",
-                  "equilibrium: strain increment / accumulated strain", d.strain_tolerance, 1e-9,
-                  1.0),
+                  "equilibrium: strain increment / accumulated strain", d.relax.strain_tolerance,
+                  1e-9, 1.0),
       numberParam("numerics.force_tolerance", "", "equilibrium: platen force imbalance / applied",
-                  d.force_tolerance, 1e-9, 1.0),
-      integerParam("numerics.check_every", "steps between equilibrium checks", d.check_every, 1,
-                   1e6),
+                  d.relax.force_tolerance, 1e-9, 1.0),
+      integerParam("numerics.check_every", "steps between equilibrium checks", d.relax.check_every,
+                   1, 1e6),
       integerParam("numerics.max_settle_steps", "step cap per equilibrium (warned)",
-                   d.max_settle_steps, 10, 1e9),
+                   d.relax.max_settle_steps, 10, 1e9),
+      flagParam("numerics.defect_probe",
+                "bench: after every failure's relaxation settle on with the reference criteria "
+                "and write what still changes to defect.csv (changes the run)",
+                false),
+      numberParam("numerics.imbalance_tolerance", "",
+                  "a body is balanced if the min-energy imbalance is below this times stress x "
+                  "its particle diameter",
+                  d.relax.imbalance_tolerance, 1e-12, 1.0),
+      numberParam("numerics.neighbourhood_diameters", "",
+                  "default profile: fragments within this many particle diameters of an "
+                  "unbalanced body relax with it",
+                  d.relax.neighbourhood_diameters, 0.0, 1e3),
       integerParam("numerics.velocity_iterations", "Box2D velocity iterations",
                    d.velocity_iterations, 1, 10000),
       integerParam("numerics.position_iterations", "Box2D position iterations",
@@ -258,6 +276,28 @@ void runOedometerScenario(const RunContext &context) {
         .add(f.pieces);
   events.write((out / "events.csv").string());
 
+  if (def.probe_defect) {
+    CsvTable defect({"event", "relaxation", "rounds", "steps", "reference_steps", "event_strain",
+                     "reference_strain", "top1pct_Ke_change_median", "top1pct_Ke_change_max",
+                     "next_life_change_decades"});
+    for (const DefectRow &d : result.defects)
+      defect.row()
+          .add(d.event)
+          .add(d.skipped  ? "no_settle"
+               : d.global ? "whole_specimen"
+               : d.rounds ? "neighbourhood"
+                          : "whole_specimen")
+          .add(d.rounds)
+          .add((long long)d.steps)
+          .add((long long)d.reference_steps)
+          .add(d.event_strain)
+          .add(d.reference_strain)
+          .add(d.top_ke_change_median)
+          .add(d.top_ke_change_max)
+          .add(d.next_life_change_decades);
+    defect.write((out / "defect.csv").string());
+  }
+
   const CompressibilityIndex index = compressibilityIndex(result);
   int subcritical = 0, critical = 0, local = 0, mixed = 0;
   for (const FailureRow &f : result.failures) {
@@ -299,6 +339,16 @@ void runOedometerScenario(const RunContext &context) {
     return broken;
   }();
   summary["equilibria_at_step_cap"] = result.warnings_step_cap;
+  const RelaxCounts &relax = result.relax_counts;
+  summary["relaxation"] = {{"profile", toString(def.relax.profile)},
+                           {"events", relax.events},
+                           {"no_settle", relax.skipped},
+                           {"neighbourhood", relax.local},
+                           {"whole_specimen", relax.global},
+                           {"neighbourhood_rounds", relax.rounds},
+                           {"neighbourhood_fragments_max", relax.region_fragments_max},
+                           {"neighbourhood_fragments_mean",
+                            relax.local ? double(relax.region_fragments_sum) / relax.local : 0.0}};
   summary["run_time_s"] = {{"equilibration", result.time_settling_s},
                            {"contact_forces", result.time_contacts_s},
                            {"bond_solves", result.time_bonds_s},
@@ -348,10 +398,20 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   d.step_ratio = p.number("numerics.step_ratio");
   d.damping_per_step = p.number("numerics.damping_per_step");
   d.preparation_damping_per_step = p.number("numerics.preparation_damping_per_step");
-  d.strain_tolerance = p.number("numerics.strain_tolerance");
-  d.force_tolerance = p.number("numerics.force_tolerance");
-  d.check_every = int(p.integer("numerics.check_every"));
-  d.max_settle_steps = int(p.integer("numerics.max_settle_steps"));
+  RelaxDef &relax = d.relax;
+  parseRelaxProfile(p.text("numerics.profile"), relax.profile);
+  relax.strain_tolerance = p.number("numerics.strain_tolerance");
+  relax.force_tolerance = p.number("numerics.force_tolerance");
+  relax.check_every = int(p.integer("numerics.check_every"));
+  relax.max_settle_steps = int(p.integer("numerics.max_settle_steps"));
+  relax.imbalance_tolerance = p.number("numerics.imbalance_tolerance");
+  relax.neighbourhood_diameters = p.number("numerics.neighbourhood_diameters");
+  d.probe_defect = p.flag("numerics.defect_probe");
+  if (relax.profile == RelaxProfile::reference) {
+    relax.strain_tolerance /= 10.0;
+    relax.force_tolerance /= 10.0;
+    relax.max_settle_steps *= 5;
+  }
   d.velocity_iterations = int(p.integer("numerics.velocity_iterations"));
   d.position_iterations = int(p.integer("numerics.position_iterations"));
   return d;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <tuple>
+#include <unordered_map>
 
 namespace rc {
 
@@ -12,6 +14,18 @@ namespace {
 
 // Body user data: fragment id + 1 in the low half, boundary id + 1 above it.
 constexpr uintptr_t kBoundaryTag = uintptr_t(1) << 32;
+
+// Box2D rounds every polygon by a skin of b2_polygonRadius and reports
+// separations between the rounded shapes; a cell's true surface is the
+// polygon itself (a circle's radius is its true surface).
+double skinOf(const b2Fixture *fixture) {
+  return fixture->GetType() == b2Shape::e_polygon ? double(fixture->GetShape()->m_radius) : 0.0;
+}
+
+// Gap between the true surfaces of a contact point, Box2D units.
+double trueSeparation(const b2Contact *contact, float separation) {
+  return double(separation) + skinOf(contact->GetFixtureA()) + skinOf(contact->GetFixtureB());
+}
 
 BodyRef bodyRef(b2Fixture *fixture) {
   BodyRef ref;
@@ -62,7 +76,7 @@ public:
       point.normal_force_N = scale_.toNewtons(impulse->normalImpulses[i] / time_step_box2d_);
       point.tangent_force_N = scale_.toNewtons(impulse->tangentImpulses[i] / time_step_box2d_);
       point.friction = contact->GetFriction();
-      point.separation_m = scale_.toMetres(double(manifold.separations[i]));
+      point.separation_m = scale_.toMetres(trueSeparation(contact, manifold.separations[i]));
       out_.push_back(point);
     }
   }
@@ -169,6 +183,8 @@ int World::addBoundary(const Vec2 &centre_m, const Vec2 &half_size_m, BoundaryMo
     world_->CreateJoint(&slide);
   }
   boundaries_.push_back(body);
+  boundary_motion_.push_back(motion);
+  boundary_mass_kg_.push_back(double(body->GetMass()) / s.box2d_mass_per_kg); // 0 once held
   boundary_force_N_.push_back(0.0);
   return id;
 }
@@ -256,6 +272,95 @@ void World::step() {
                def_.position_iterations);
 }
 
+void World::readContactList() {
+  const Scale &s = def_.scale;
+  const double dt = def_.time_step_s * s.box2d_time_per_second;
+  contacts_.clear();
+  for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext()) {
+    if (!contact->IsTouching() || !contact->IsEnabled()) continue;
+    const b2Manifold *manifold = contact->GetManifold();
+    b2WorldManifold world_manifold;
+    contact->GetWorldManifold(&world_manifold);
+    const Vec2 normal = Vec2(world_manifold.normal.x, world_manifold.normal.y).normalized();
+    for (int i = 0; i < manifold->pointCount; ++i) {
+      ContactPoint point;
+      point.a = bodyRef(contact->GetFixtureA());
+      point.b = bodyRef(contact->GetFixtureB());
+      point.point_m = s.toMetres(world_manifold.points[i]);
+      point.normal = normal;
+      point.normal_force_N = s.toNewtons(manifold->points[i].normalImpulse / dt);
+      point.tangent_force_N = s.toNewtons(manifold->points[i].tangentImpulse / dt);
+      point.friction = contact->GetFriction();
+      point.separation_m = s.toMetres(trueSeparation(contact, world_manifold.separations[i]));
+      contacts_.push_back(point);
+    }
+  }
+}
+
+void World::updateContacts() {
+  // What Box2D's Step does before it moves anything: pairs of moved or new
+  // proxies become contacts, and every contact's manifold is recomputed (old
+  // impulses kept by feature id for warm starting).
+  auto &manager = const_cast<b2ContactManager &>(world_->GetContactManager());
+  manager.FindNewContacts();
+  manager.Collide();
+  readContactList();
+}
+
+void World::hold(const std::vector<char> &held_fragment, const std::vector<char> &held_boundary) {
+  // Impulses by (fixture, fixture, feature): SetType destroys a body's
+  // contacts, and the recreated ones would otherwise start from zero.
+  using Key = std::tuple<const b2Fixture *, const b2Fixture *, uint32>;
+  struct KeyHash {
+    std::size_t operator()(const Key &k) const {
+      return std::hash<const void *>()(std::get<0>(k)) * 31 +
+             std::hash<const void *>()(std::get<1>(k)) * 7 + std::get<2>(k);
+    }
+  };
+  std::unordered_map<Key, std::pair<float, float>, KeyHash> impulses;
+  for (b2Contact *c = world_->GetContactList(); c; c = c->GetNext()) {
+    const b2Manifold *m = c->GetManifold();
+    for (int i = 0; i < m->pointCount; ++i)
+      impulses[{c->GetFixtureA(), c->GetFixtureB(), m->points[i].id.key}] = {
+          m->points[i].normalImpulse, m->points[i].tangentImpulse};
+  }
+  bool changed = false;
+  auto setType = [&](b2Body *body, bool held) {
+    const b2BodyType type = held ? b2_staticBody : b2_dynamicBody;
+    if (body->GetType() == type) return;
+    body->SetType(type);
+    changed = true;
+  };
+  for (int i = 0; i < int(fragments_.size()); ++i)
+    if (fragments_[i].alive)
+      setType(fragments_[i].body, i < int(held_fragment.size()) && held_fragment[i]);
+  for (int i = 0; i < int(boundaries_.size()); ++i)
+    if (boundaryIsForceControlled(i))
+      setType(boundaries_[i], i < int(held_boundary.size()) && held_boundary[i]);
+  if (!changed) return;
+  auto &manager = const_cast<b2ContactManager &>(world_->GetContactManager());
+  manager.FindNewContacts();
+  manager.Collide();
+  for (b2Contact *c = world_->GetContactList(); c; c = c->GetNext()) {
+    b2Manifold *m = c->GetManifold();
+    for (int i = 0; i < m->pointCount; ++i) {
+      auto it = impulses.find({c->GetFixtureA(), c->GetFixtureB(), m->points[i].id.key});
+      if (it == impulses.end()) continue;
+      m->points[i].normalImpulse = it->second.first;
+      m->points[i].tangentImpulse = it->second.second;
+    }
+  }
+}
+
+bool World::isHeld(int fragment) const {
+  return fragments_.at(fragment).body->GetType() == b2_staticBody;
+}
+
+bool World::boundaryIsHeld(int boundary) const {
+  return boundaryIsForceControlled(boundary) &&
+         boundaries_.at(boundary)->GetType() == b2_staticBody;
+}
+
 std::vector<int> World::aliveFragments() const {
   std::vector<int> ids;
   for (int i = 0; i < int(fragments_.size()); ++i)
@@ -279,11 +384,11 @@ double World::fragmentMass_kg(int fragment) const {
 }
 
 bool World::boundaryIsForceControlled(int boundary) const {
-  return boundaries_.at(boundary)->GetType() == b2_dynamicBody;
+  return boundary_motion_.at(boundary) == BoundaryMotion::force_controlled;
 }
 
 double World::boundaryMass_kg(int boundary) const {
-  return double(boundaries_.at(boundary)->GetMass()) / def_.scale.box2d_mass_per_kg;
+  return boundary_mass_kg_.at(boundary);
 }
 
 double World::maxStepMotionRatio(double reference_length_m) const {

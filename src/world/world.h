@@ -45,8 +45,9 @@ struct ContactPoint {
   Vec2 normal; ///< unit, from a to b
   double normal_force_N = 0.0;
   double tangent_force_N = 0.0;
-  double friction = 0.0;     ///< Coulomb coefficient of this pair (Box2D's mix)
-  double separation_m = 0.0; ///< gap between the surfaces; negative: overlap
+  double friction = 0.0; ///< Coulomb coefficient of this pair (Box2D's mix)
+  double separation_m =
+      0.0; ///< gap between the true cell surfaces (not Box2D's skin); < 0: overlap
 };
 
 /// A fragment: a connected set of one particle's cells and the intact bonds between them.
@@ -97,8 +98,21 @@ public:
   void setFragmentFriction(double friction);
 
   void step();
-  /// Contact points of the last step (only points Box2D solved).
+  /// Contact points of the last step (only points Box2D solved), or of the
+  /// last updateContacts.
   const std::vector<ContactPoint> &contacts() const { return contacts_; }
+  /// Brings Box2D's contacts up to date with the current poses without moving
+  /// anything (a split's new pieces get their contacts, manifolds are
+  /// recomputed), and makes contacts() every touching point, with the
+  /// impulses of the last step as forces (0 for new contacts).
+  void updateContacts();
+  /// Holds the marked fragments and boundaries in place (static bodies: they
+  /// leave Box2D's island and cost nothing per step) and releases the others.
+  /// Warm-start impulses of the contacts that Box2D recreates are kept, so a
+  /// release does not restart the contact solve cold. Empty vectors: hold nothing.
+  void hold(const std::vector<char> &held_fragment, const std::vector<char> &held_boundary);
+  bool isHeld(int fragment) const;
+  bool boundaryIsHeld(int boundary) const;
 
   const std::vector<Fragment> &fragments() const { return fragments_; }
   std::vector<int> aliveFragments() const;
@@ -120,6 +134,7 @@ public:
 
 private:
   b2Body *createFragmentBody(int fragment, const Pose &pose);
+  void readContactList();
   class ContactRecorder;
 
   WorldDef def_;
@@ -129,6 +144,8 @@ private:
   std::vector<Fragment> fragments_;
   std::vector<b2Body *> boundaries_;
   std::vector<double> boundary_force_N_;
+  std::vector<BoundaryMotion> boundary_motion_;
+  std::vector<double> boundary_mass_kg_;
   b2Body *anchor_ = nullptr; ///< static body the force-controlled boundaries slide on
   std::vector<ContactPoint> contacts_;
 };

@@ -1,0 +1,187 @@
+#include "relax/relaxation.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rc {
+
+namespace {
+constexpr double kRattlerLoadRatio =
+    2.0; ///< carried contact force / weight below which a body rattles
+} // namespace
+
+bool parseRelaxProfile(std::string_view text, RelaxProfile &out) {
+  for (RelaxProfile profile :
+       {RelaxProfile::standard, RelaxProfile::global, RelaxProfile::reference})
+    if (text == toString(profile)) {
+      out = profile;
+      return true;
+    }
+  return false;
+}
+
+const char *toString(RelaxProfile profile) {
+  switch (profile) {
+  case RelaxProfile::global:
+    return "global";
+  case RelaxProfile::reference:
+    return "reference";
+  case RelaxProfile::standard:
+    break;
+  }
+  return "default";
+}
+
+Relaxer::Relaxer(World &world, const RelaxDef &def, PlatenTarget platen)
+    : world_(world), def_(def), platen_(std::move(platen)) {}
+
+Relaxer::Check Relaxer::unbalanced(bool keep_forces) {
+  Check check;
+  WorldImbalance imbalance;
+  std::vector<ContactPoint> forces = minEnergyContactForces(
+      world_, world_.contacts(), def_.stiffness, nullptr, nullptr, &imbalance);
+  // What each body carries: a rattler (no more than its own weight) may fall
+  // into its cage without moving anything else, so only load-bearing bodies count.
+  std::vector<double> carried_N(world_.fragments().size(), 0.0);
+  for (const ContactPoint &c : forces)
+    for (const BodyRef &ref : {c.a, c.b})
+      if (ref.fragment >= 0)
+        carried_N[ref.fragment] += std::hypot(c.normal_force_N, c.tangent_force_N);
+  const double g = world_.def().gravity_m_per_s2.norm();
+  for (int id : world_.aliveFragments()) {
+    const double weight_N = world_.fragmentMass_kg(id) * g;
+    if (carried_N[id] <= kRattlerLoadRatio * weight_N) continue;
+    // Scale: what it carries, at least the typical contact force of its
+    // size (a lightly loaded body's few-mN residuals are the solve's noise).
+    const double diameter = world_.particle(world_.fragments()[id].particle).geometry.diameter_m;
+    const double scale_N = std::max(carried_N[id], def_.stress_Pa * diameter);
+    if (imbalance.fragment_N[id] > def_.imbalance_tolerance * scale_N)
+      check.fragments.push_back(id);
+  }
+  check.platen = platen_.boundary >= 0 && imbalance.boundary_N[platen_.boundary] >
+                                              def_.imbalance_tolerance * platen_.applied_force_N;
+  if (keep_forces) check.forces = std::move(forces);
+  return check;
+}
+
+double Relaxer::boundingRadius_m(int fragment) const {
+  const Fragment &f = world_.fragments()[fragment];
+  const ClusterGeometry &g = world_.particle(f.particle).geometry;
+  const Pose pose = world_.fragmentPose(fragment);
+  const Vec2 centre = world_.fragmentCentre_m(fragment);
+  const double cell_extent =
+      g.cell_shape == CellShape::disk ? g.cell_radius_m : 2.0 * g.cell_radius_m / std::sqrt(3.0);
+  double radius = 0.0;
+  for (int cell : f.cells)
+    radius = std::max(radius, (pose.toWorld(g.cell_centres_m[cell]) - centre).norm());
+  return radius + cell_extent;
+}
+
+void Relaxer::addNeighbourhood(const std::vector<int> &seeds, std::vector<char> &region) const {
+  const std::vector<int> alive = world_.aliveFragments();
+  std::vector<double> radius(world_.fragments().size(), 0.0);
+  for (int id : alive) radius[id] = boundingRadius_m(id);
+  for (int seed : seeds) {
+    region[seed] = 1;
+    const Vec2 centre = world_.fragmentCentre_m(seed);
+    const double reach =
+        radius[seed] + def_.neighbourhood_diameters *
+                           world_.particle(world_.fragments()[seed].particle).geometry.diameter_m;
+    for (int id : alive)
+      if ((world_.fragmentCentre_m(id) - centre).norm() < reach + radius[id]) region[id] = 1;
+  }
+}
+
+long Relaxer::settleRegion() {
+  // Until the free bodies are at rest; the global check that follows decides
+  // whether they are balanced.
+  long steps = 0;
+  while (steps < def_.max_settle_steps) {
+    world_.step();
+    ++steps;
+    if (steps < 2 * def_.region_check_every || steps % def_.region_check_every != 0) continue;
+    if (world_.maxStepMotionRatio(def_.reference_length_m) < def_.region_motion_tolerance)
+      return steps;
+  }
+  return steps; // at the cap: the global check that follows decides
+}
+
+RelaxReport Relaxer::settleAll() {
+  RelaxReport report;
+  SettleCriteria criteria;
+  criteria.reference_length_m = def_.reference_length_m;
+  criteria.motion_tolerance = 1e300; // rattlers must not stall it: the criteria below decide
+  criteria.min_steps = 2 * def_.check_every;
+  criteria.max_steps = def_.max_settle_steps;
+  criteria.check_every = def_.check_every;
+  double last_gap = platen_.gap_m();
+  const double reference_height =
+      platen_.reference_height_m > 0.0 ? platen_.reference_height_m : last_gap;
+  const SettleReport settled = settle(world_, criteria, [&] {
+    const double gap = platen_.gap_m();
+    // Paper: strain increment over the accumulated strain below the tolerance
+    // (the accumulated strain floored at 1e-4 so a fresh specimen can settle).
+    const double increment = std::abs(gap - last_gap) / reference_height;
+    const double accumulated = std::max(std::abs(reference_height - gap) / reference_height, 1e-4);
+    last_gap = gap;
+    const double carried = boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
+    if (increment >= def_.strain_tolerance * accumulated ||
+        std::abs(carried - platen_.applied_force_N) >=
+            def_.force_tolerance * platen_.applied_force_N)
+      return false;
+    return true;
+  });
+  report.steps = settled.steps;
+  report.converged = settled.converged;
+  return report;
+}
+
+RelaxReport Relaxer::relaxAfterChange() {
+  if (def_.profile != RelaxProfile::standard) return settleAll();
+  RelaxReport report;
+  world_.updateContacts();
+  Check check = unbalanced(true);
+  if (check.fragments.empty() && !check.platen) {
+    report.skipped = report.converged = true;
+    report.forces = std::move(check.forces);
+    return report;
+  }
+  std::vector<char> region(world_.fragments().size(), 0);
+  std::vector<char> platen_free(world_.boundaryCount(), 0);
+  for (int round = 0; round < def_.max_rounds; ++round) {
+    std::vector<int> seeds = check.fragments;
+    if (check.platen) {
+      // The platen moves with every fragment it rests on.
+      platen_free[platen_.boundary] = 1;
+      for (const ContactPoint &c : world_.contacts())
+        for (const auto &[self, other] : {std::pair{c.a, c.b}, std::pair{c.b, c.a}})
+          if (self.boundary == platen_.boundary && other.fragment >= 0)
+            seeds.push_back(other.fragment);
+    }
+    addNeighbourhood(seeds, region);
+    std::vector<char> held_fragment(region.size()), held_boundary(platen_free.size());
+    for (std::size_t i = 0; i < region.size(); ++i) held_fragment[i] = !region[i];
+    for (std::size_t i = 0; i < platen_free.size(); ++i) held_boundary[i] = !platen_free[i];
+    report.region_fragments =
+        std::max(report.region_fragments, int(std::count(region.begin(), region.end(), 1)));
+    world_.hold(held_fragment, held_boundary);
+    ++report.rounds;
+    report.steps += settleRegion();
+    world_.hold({}, {});
+    world_.updateContacts();
+    check = unbalanced(true);
+    if (check.fragments.empty() && !check.platen) {
+      report.converged = true;
+      report.forces = std::move(check.forces);
+      return report;
+    }
+  }
+  // The disturbance did not stay local: the whole specimen settles.
+  const RelaxReport global = settleAll();
+  report.steps += global.steps;
+  report.converged = global.converged;
+  report.global_fallback = true;
+  return report;
+}
+
+} // namespace rc

@@ -1,0 +1,111 @@
+// Bringing a packing back to rest after a change (loading, a split): the
+// strategies a creep loop chooses from, behind one interface.
+//
+// Fragments and contacts are rigid, so a state is an equilibrium when
+// admissible contact forces exist: every body balanced under its loads with
+// no tension and within the friction cone. The minimum-energy solve
+// (contact/min_energy.h) answers that question at a geometry without moving
+// anything, and names the bodies it cannot balance. The default profile uses
+// it three ways: no settle at all where a split leaves every body balanced;
+// where it does not, Box2D relaxes only the neighbourhood of the unbalanced
+// bodies with everything else held in place, growing it while bodies outside
+// stay unbalanced; and the same check confirms the end state globally. The
+// reference profile settles the whole specimen with tight tolerances after
+// every change, the baseline the default is measured against (bench/).
+#pragma once
+
+#include "contact/world_contacts.h"
+#include "world/world.h"
+
+#include <functional>
+#include <string_view>
+#include <vector>
+
+namespace rc {
+
+enum class RelaxProfile {
+  standard, ///< "default": admissibility check, neighbourhood relaxation, global check
+  global,   ///< "global": the whole specimen after every change, the paper's criterion
+  reference ///< "reference": as global with tight tolerances (the scene sets them)
+};
+bool parseRelaxProfile(std::string_view text, RelaxProfile &out);
+const char *toString(RelaxProfile profile);
+
+/// The servo platen whose stress a scene holds, and how its strain is measured.
+struct PlatenTarget {
+  int boundary = -1;
+  double applied_force_N = 0.0;    ///< downward load it must carry, N per m (typically stress W)
+  double reference_height_m = 0.0; ///< strain reference; 0: the gap when a settle starts
+  std::function<double()> gap_m;   ///< current specimen height
+};
+
+struct RelaxDef {
+  RelaxProfile profile = RelaxProfile::standard;
+  /// Global settle: the paper's criterion, strain increment over one check
+  /// interval / accumulated strain, with the platen's force balance.
+  double strain_tolerance = 1e-3;
+  double force_tolerance = 1e-3; ///< |platen contact force - applied| / applied
+  int check_every = 50;          ///< steps between checks
+  int max_settle_steps = 20000;  ///< cap per settle, with a warning
+  /// A load-bearing body is balanced when what the contact forces cannot
+  /// balance is below this share of the contact force it carries (sum of |f|,
+  /// at least stress x its particle diameter).
+  double imbalance_tolerance = 1e-5;
+  /// Neighbourhood: fragments within this many particle diameters of an
+  /// unbalanced body (surface to surface) relax with it.
+  double neighbourhood_diameters = 1.0;
+  int max_rounds = 3;                    ///< neighbourhood growths before a global settle
+  int region_check_every = 25;           ///< steps between the neighbourhood's checks
+  double region_motion_tolerance = 1e-5; ///< per step, relative to the reference length
+  double reference_length_m = 1e-3;      ///< typically the smallest cell radius
+  double stress_Pa = 1e6;                ///< sets the imbalance scale
+  ContactStiffness stiffness;            ///< of the min-energy solve
+};
+
+/// What one relaxation did.
+struct RelaxReport {
+  long steps = 0;
+  bool converged = false;
+  bool skipped = false; ///< admissible as it was: no step taken
+  bool global_fallback = false;
+  int rounds = 0;           ///< neighbourhood settles
+  int region_fragments = 0; ///< fragments in the largest neighbourhood
+  /// Min-energy forces at the final geometry, for contacts() of the world,
+  /// where the last check computed them over every body (else empty).
+  std::vector<ContactPoint> forces;
+};
+
+class Relaxer {
+public:
+  Relaxer(World &world, const RelaxDef &def, PlatenTarget platen);
+
+  /// A new load on the platen (loading to the creep stress).
+  void setAppliedForce(double force_N) { platen_.applied_force_N = force_N; }
+  void setReferenceHeight(double height_m) { platen_.reference_height_m = height_m; }
+  const RelaxDef &def() const { return def_; }
+
+  /// The whole specimen under the paper's criterion (preparation, loading,
+  /// and every event with the reference profile).
+  RelaxReport settleAll();
+  /// After a change (splits): the profile's strategy. The check finds what
+  /// must move, so it needs no list of what changed.
+  RelaxReport relaxAfterChange();
+
+private:
+  struct Check {
+    std::vector<int> fragments; ///< unbalanced fragment ids
+    bool platen = false;        ///< the platen is unbalanced
+    std::vector<ContactPoint> forces;
+  };
+  /// Min-energy over the bodies not held, at the world's current contacts.
+  Check unbalanced(bool keep_forces);
+  void addNeighbourhood(const std::vector<int> &seeds, std::vector<char> &region) const;
+  double boundingRadius_m(int fragment) const;
+  long settleRegion();
+
+  World &world_;
+  RelaxDef def_;
+  PlatenTarget platen_;
+};
+
+} // namespace rc
