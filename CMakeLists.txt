@@ -43,6 +43,7 @@ add_library(rockcreep_engine STATIC
   src/scenarios/crush.cpp
   src/scenarios/crush_scenario.cpp
   src/scenarios/oedometer.cpp
+  src/scenarios/specimen.cpp
   src/scenarios/oedometer_scenario.cpp
   src/scenarios/registry.cpp
   src/record/files.cpp

@@ -5,7 +5,7 @@
 #include "analysis/weibull.h"
 #include "record/csv_read.h"
 #include "record/files.h"
-#include "scenarios/params.h"
+#include "units/input_error.h"
 
 #include <fmt/format.h>
 

@@ -2,7 +2,7 @@
 #include "analysis/reference.h"
 
 #include "record/files.h"
-#include "scenarios/params.h"
+#include "units/input_error.h"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>

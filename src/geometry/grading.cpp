@@ -1,6 +1,6 @@
 #include "geometry/grading.h"
 
-#include "scenarios/params.h"
+#include "units/input_error.h"
 
 #include <fmt/format.h>
 

@@ -1,6 +1,6 @@
 #include "record/csv_read.h"
 
-#include "scenarios/params.h"
+#include "units/input_error.h"
 
 #include <fmt/format.h>
 

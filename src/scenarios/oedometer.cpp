@@ -4,12 +4,11 @@
 #include "creep/creep_clock.h"
 #include "fracture/breakage.h"
 #include "fracture/particle.h"
-#include "record/files.h"
 #include "record/pvd.h"
 #include "record/snapshot_tables.h"
 #include "record/vtk.h"
 #include "relax/relaxation.h"
-#include "scenarios/params.h"
+#include "scenarios/specimen.h"
 #include "units/random.h"
 
 #include <fmt/format.h>
@@ -18,9 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <numbers>
 
 namespace rc {
 
@@ -32,19 +29,6 @@ double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Largest distance of the particle's outline from its cell centroid.
-double boundingRadius_m(const ClusterGeometry &g, Vec2 &centroid) {
-  centroid = Vec2::Zero();
-  for (const Vec2 &c : g.cell_centres_m) centroid += c;
-  centroid /= g.cellCount();
-  const double cell_extent =
-      g.cell_shape == CellShape::disk ? g.cell_radius_m : 2.0 * g.cell_radius_m / std::sqrt(3.0);
-  double radius = 0.0;
-  for (const Vec2 &c : g.cell_centres_m)
-    radius = std::max(radius, (c - centroid).norm() + cell_extent);
-  return radius;
-}
-
 class OedometerTest {
 public:
   OedometerTest(const OedometerDef &def, std::uint64_t seed)
@@ -54,14 +38,7 @@ public:
                                    const std::vector<BondLoadModel> &models, bool cold_start);
 
 private:
-  struct PlacedParticle {
-    Particle particle;
-    Pose pose;
-  };
   void build();
-  std::vector<PlacedParticle> drawSpecimen(double &region_height_m);
-  std::vector<PlacedParticle> readSpecimen(double &region_height_m) const;
-  void writeSpecimen(const std::string &path) const;
   long prepare();
   long loadTo(double stress_Pa);
   long settleEquilibrium();
@@ -114,9 +91,9 @@ void OedometerTest::build() {
   // region_height_m: top of the region the particles occupy; the platen starts 1 mm above it.
   double region_height_m = 0.0;
   if (def_.specimen_in.empty())
-    particles = drawSpecimen(region_height_m);
+    particles = drawSpecimen(def_, rng_, region_height_m);
   else
-    particles = readSpecimen(region_height_m);
+    particles = readSpecimen(def_, region_height_m);
 
   const double unit_cell_area = makeCluster("hex61", 1.0, def_.cell_shape).cellArea_m2(); // D = 1 m
   double solid = 0.0, d_min = 1e300;
@@ -190,62 +167,6 @@ void OedometerTest::build() {
     reference_relaxer_ = std::make_unique<Relaxer>(
         *world_, reference, PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
   }
-}
-
-std::vector<OedometerTest::PlacedParticle> OedometerTest::drawSpecimen(double &region_height_m) {
-  // Particles that fill (1 - n) W H by the grading, largest placed first.
-  std::map<std::string, int> cells_of;
-  for (const std::string &shape : def_.shapes)
-    cells_of[shape] = makeCluster(shape, 1.0, def_.cell_shape).cellCount();
-  const double unit_cell_area =
-      makeCluster("hex61", 1.0, def_.cell_shape).cellArea_m2(); // for D = 1 m
-  const double target_solid_m2 = (1.0 - def_.target_porosity) * def_.width_m * def_.height_m;
-  std::vector<GradedParticle> drawn = drawGradedParticles(
-      def_.grading, target_solid_m2, def_.shapes,
-      [&](const std::string &shape, double d) { return cells_of[shape] * unit_cell_area * d * d; },
-      rng_.get());
-  std::stable_sort(drawn.begin(), drawn.end(),
-                   [](const auto &a, const auto &b) { return a.diameter_m > b.diameter_m; });
-  double solid = 0.0;
-  for (const GradedParticle &p : drawn)
-    solid += cells_of[p.shape] * unit_cell_area * p.diameter_m * p.diameter_m;
-
-  // Random sequential placement of bounding circles in a tall, loose region.
-  const double W = def_.width_m;
-  double region_height = solid / (W * 0.25);
-  struct Placed {
-    Vec2 centre;
-    double radius;
-  };
-  std::vector<Placed> placed;
-  std::vector<PlacedParticle> particles;
-  for (const GradedParticle &graded : drawn) {
-    Particle particle = makeParticle(makeCluster(graded.shape, graded.diameter_m, def_.cell_shape),
-                                     def_.crack, rng_.get());
-    Vec2 centroid;
-    const double radius = boundingRadius_m(particle.geometry, centroid);
-    const double angle = 2.0 * std::numbers::pi * rng_.uniform();
-    Vec2 centre;
-    for (int attempt = 0;; ++attempt) {
-      if (attempt > 0 && attempt % 400 == 0) region_height *= 1.1;
-      centre = Vec2(radius + (W - 2 * radius) * rng_.uniform(),
-                    radius + (region_height - 2 * radius) * rng_.uniform());
-      bool free = true;
-      for (const Placed &q : placed)
-        if ((q.centre - centre).squaredNorm() < (q.radius + radius) * (q.radius + radius)) {
-          free = false;
-          break;
-        }
-      if (free) break;
-    }
-    placed.push_back({centre, radius});
-    // Pose: the cell centroid goes to the chosen centre.
-    Pose pose{Vec2::Zero(), angle};
-    pose.position_m = centre - pose.rotateToWorld(centroid);
-    particles.push_back({std::move(particle), pose});
-  }
-  region_height_m = region_height;
-  return particles;
 }
 
 long OedometerTest::settleEquilibrium() {
@@ -483,76 +404,11 @@ long OedometerTest::prepare() {
   result_.preparation_porosity =
       1.0 - result_.solid_area_m2 / (def_.width_m * result_.initial_height_m);
   result_.fragments_prepared = fragmentRecords(*world_);
-  if (!def_.specimen_out.empty()) writeSpecimen(def_.specimen_out);
+  if (!def_.specimen_out.empty())
+    writeSpecimen(*world_, def_.specimen_out, def_.width_m, def_.cell_shape,
+                  world_->boundaryPosition_m(top_).y() - top_half_thickness_m_);
   world_->setTimeStep(creep_time_step_s_, def_.damping_per_step / creep_time_step_s_);
   return steps;
-}
-
-// A prepared specimen: every particle's shape, size, pose and cracks, and the
-// platen position, so several stress levels can start from the same one.
-void OedometerTest::writeSpecimen(const std::string &path) const {
-  nlohmann::json particles = nlohmann::json::array();
-  for (int id : world_->aliveFragments()) { // one fragment per particle: no breakage yet
-    const Fragment &f = world_->fragments()[id];
-    const Particle &p = world_->particle(f.particle);
-    const Pose pose = world_->fragmentPose(id);
-    particles.push_back({{"shape", p.geometry.shape_name},
-                         {"diameter_m", p.geometry.diameter_m},
-                         {"position_m", {pose.position_m.x(), pose.position_m.y()}},
-                         {"angle_rad", pose.angle_rad},
-                         {"crack_half_length_m", p.crack_half_length_m}});
-  }
-  writeJson(path, {{"format", "rockcreep-specimen"},
-                   {"version", 1},
-                   {"width_m", def_.width_m},
-                   {"cell_shape", toString(def_.cell_shape)},
-                   {"top_platen_y_m", world_->boundaryPosition_m(top_).y() - top_half_thickness_m_},
-                   {"particles", particles}});
-}
-
-std::vector<OedometerTest::PlacedParticle>
-OedometerTest::readSpecimen(double &region_height_m) const {
-  const std::string &path = def_.specimen_in;
-  auto fail = [&](const std::string &what) {
-    throw ScenarioError(fmt::format("{} (key 'sample.specimen_in'): {}", path, what));
-  };
-  std::ifstream in(path);
-  if (!in) fail("cannot open the specimen file");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception &e) {
-    fail(std::string("not JSON: ") + e.what());
-  }
-  if (j.value("format", "") != "rockcreep-specimen") fail("not a rockcreep specimen (format)");
-  if (std::abs(j.value("width_m", 0.0) - def_.width_m) > 1e-12)
-    fail(fmt::format("specimen width {} m differs from sample.width_m = {} m",
-                     j.value("width_m", 0.0), def_.width_m));
-  // Another cell shape is allowed: the same particles (shape, size, pose,
-  // cracks) with disk instead of hexagon cells, or back, re-settled.
-  std::vector<PlacedParticle> particles;
-  try {
-    region_height_m = j.at("top_platen_y_m").get<double>() - 1e-3; // the platen starts 1 mm above
-    for (const auto &p : j.at("particles")) {
-      ClusterGeometry geometry = makeCluster(p.at("shape").get<std::string>(),
-                                             p.at("diameter_m").get<double>(), def_.cell_shape);
-      Particle particle;
-      particle.crack_half_length_m = p.at("crack_half_length_m").get<std::vector<double>>();
-      if (particle.crack_half_length_m.size() != geometry.bonds.size())
-        fail("a particle's crack list does not match its bonds");
-      particle.bond_intact.assign(geometry.bonds.size(), 1);
-      particle.geometry = std::move(geometry);
-      const auto position = p.at("position_m").get<std::vector<double>>();
-      particles.push_back({std::move(particle), Pose{Vec2(position.at(0), position.at(1)),
-                                                     p.at("angle_rad").get<double>()}});
-    }
-  } catch (const nlohmann::json::exception &e) {
-    fail(std::string("malformed: ") + e.what());
-  } catch (const std::invalid_argument &e) {
-    fail(e.what());
-  }
-  if (particles.empty()) fail("no particles");
-  return particles;
 }
 
 long OedometerTest::loadTo(double stress_Pa) {

@@ -3,6 +3,8 @@
 // Every user error names the file (or --set), the line, the key and the unit.
 #pragma once
 
+#include "units/input_error.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
@@ -13,12 +15,6 @@
 #include <vector>
 
 namespace rc {
-
-/// A user error in a scenario: carries the whole message for main to print.
-class ScenarioError : public std::runtime_error {
-public:
-  using std::runtime_error::runtime_error;
-};
 
 using ParamValue = std::variant<double, std::int64_t, bool, std::string, std::vector<double>>;
 

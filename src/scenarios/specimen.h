@@ -1,0 +1,44 @@
+// Oedometer specimens before the test: particles drawn by the grading and
+// placed at random in a loose region above the bottom platen, and a prepared
+// (deposited) specimen saved to or read from a specimen file (JSON), so several
+// stress levels can start from the same one.
+#pragma once
+
+#include "fracture/particle.h"
+#include "geometry/cluster.h"
+#include "scenarios/oedometer.h"
+#include "units/random.h"
+#include "world/world.h"
+
+#include <string>
+#include <vector>
+
+namespace rc {
+
+/// A particle and where it goes in the world.
+struct PlacedParticle {
+  Particle particle;
+  Pose pose;
+};
+
+/// Draws particles that fill (1 - n) W H by def.grading and def.shapes, each
+/// with its virtual cracks, and places them largest first without overlap of
+/// their bounding circles in a tall region 0 <= x <= W, y >= 0; region_height_m
+/// receives that region's height. Uses rng in a fixed order: same seed, same
+/// specimen.
+std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
+                                         double &region_height_m);
+
+/// Reads the specimen file def.specimen_in (cells of def.cell_shape, which may
+/// differ from the saved one; the width must equal def.width_m); every bond
+/// intact. region_height_m receives the saved top platen height less 1 mm.
+/// Throws ScenarioError naming the file and the key 'sample.specimen_in'.
+std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region_height_m);
+
+/// Writes a prepared specimen to path: every particle's shape, size, pose and
+/// cracks (one fragment per particle: no breakage yet), the specimen width,
+/// the cell shape and the height of the top platen's lower face.
+void writeSpecimen(const World &world, const std::string &path, double width_m,
+                   CellShape cell_shape, double top_platen_y_m);
+
+} // namespace rc
