@@ -18,9 +18,19 @@ CreepJump nextCreepJump(const CrackParams &params, const std::vector<LoadedCrack
   return jump;
 }
 
-void growCracks(const CrackParams &params, std::vector<LoadedCrack> &cracks, double jump_s) {
-  for (LoadedCrack &crack : cracks) {
+void growCracks(const CrackParams &params, std::vector<LoadedCrack> &cracks, double jump_s,
+                int reaching_critical) {
+  for (int i = 0; i < int(cracks.size()); ++i) {
+    LoadedCrack &crack = cracks[i];
     if (classify(params, crack.equivalent_Pa_sqrt_m) != CrackState::subcritical) continue;
+    if (i == reaching_critical) {
+      // Exactly at K_c: the closed form loses digits to 1 - t/t_life when the
+      // crack starts far below K_c ((K_e/K_c)^(n-2) of 1e-12 costs 4e-6 in K).
+      const double ratio = params.toughness_Pa_sqrt_m / crack.equivalent_Pa_sqrt_m;
+      crack.half_length_m *= ratio * ratio; // K ~ sqrt(a)
+      crack.equivalent_Pa_sqrt_m = params.toughness_Pa_sqrt_m;
+      continue;
+    }
     const double grown =
         grownHalfLength_m(params, crack.half_length_m, crack.equivalent_Pa_sqrt_m, jump_s);
     crack.equivalent_Pa_sqrt_m *= std::sqrt(grown / crack.half_length_m);

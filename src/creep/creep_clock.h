@@ -29,7 +29,9 @@ CreepJump nextCreepJump(const CrackParams &params, const std::vector<LoadedCrack
 
 /// Grows every subcritical crack exactly over jump_s (must not exceed the
 /// smallest time to K_c), updating half-lengths and K_e (K_e grows as sqrt(a)).
-/// Dormant cracks stay as they are.
-void growCracks(const CrackParams &params, std::vector<LoadedCrack> &cracks, double jump_s);
+/// Dormant cracks stay as they are. reaching_critical (the jump's crack, when
+/// jump_s is its whole time to K_c) ends exactly at K_c.
+void growCracks(const CrackParams &params, std::vector<LoadedCrack> &cracks, double jump_s,
+                int reaching_critical = -1);
 
 } // namespace rc

@@ -1,5 +1,7 @@
 #include "relax/relaxation.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -106,6 +108,27 @@ long Relaxer::settleRegion() {
   return steps; // at the cap: the global check that follows decides
 }
 
+void Relaxer::checkStable() const {
+  for (int id : world_.aliveFragments()) {
+    const Vec2 centre = world_.fragmentCentre_m(id);
+    const double angle = world_.fragmentPose(id).angle_rad;
+    if (!centre.allFinite() || !std::isfinite(angle))
+      throw UnstableError(fmt::format("fragment {} has a non-finite pose", id));
+    if ((centre.array() < def_.container_min_m.array()).any() ||
+        (centre.array() > def_.container_max_m.array()).any())
+      throw UnstableError(fmt::format("fragment {} left the box: centre ({:.6g}, {:.6g}) m", id,
+                                      centre.x(), centre.y()));
+  }
+  for (const ContactPoint &c : world_.contacts())
+    if (!std::isfinite(c.normal_force_N) ||
+        -c.separation_m > def_.max_overlap_ratio * def_.reference_length_m)
+      throw UnstableError(fmt::format(
+          "contact at ({:.6g}, {:.6g}) m overlaps by {:.3g} m (limit {:.3g} m) or has a "
+          "non-finite force",
+          c.point_m.x(), c.point_m.y(), -c.separation_m,
+          def_.max_overlap_ratio * def_.reference_length_m));
+}
+
 RelaxReport Relaxer::settleAll() {
   RelaxReport report;
   SettleCriteria criteria;
@@ -133,6 +156,7 @@ RelaxReport Relaxer::settleAll() {
   });
   report.steps = settled.steps;
   report.converged = settled.converged;
+  checkStable();
   return report;
 }
 
@@ -146,6 +170,12 @@ RelaxReport Relaxer::relaxAfterChange() {
     report.forces = std::move(check.forces);
     return report;
   }
+  // A wide disturbance (a cascade, the platen itself) is cheaper to settle
+  // whole than to chase with growing neighbourhoods.
+  if (def_.max_rounds == 0 || check.platen ||
+      double(check.fragments.size()) >
+          def_.max_unbalanced_share * double(world_.aliveFragments().size()))
+    return globalFallback(report);
   std::vector<char> region(world_.fragments().size(), 0);
   std::vector<char> platen_free(world_.boundaryCount(), 0);
   for (int round = 0; round < def_.max_rounds; ++round) {
@@ -170,13 +200,17 @@ RelaxReport Relaxer::relaxAfterChange() {
     world_.hold({}, {});
     world_.updateContacts();
     check = unbalanced(true);
+    checkStable();
     if (check.fragments.empty() && !check.platen) {
       report.converged = true;
       report.forces = std::move(check.forces);
       return report;
     }
   }
-  // The disturbance did not stay local: the whole specimen settles.
+  return globalFallback(report); // the disturbance did not stay local
+}
+
+RelaxReport Relaxer::globalFallback(RelaxReport report) {
   const RelaxReport global = settleAll();
   report.steps += global.steps;
   report.converged = global.converged;

@@ -18,6 +18,7 @@
 #include "world/world.h"
 
 #include <functional>
+#include <stdexcept>
 #include <string_view>
 #include <vector>
 
@@ -54,12 +55,28 @@ struct RelaxDef {
   /// Neighbourhood: fragments within this many particle diameters of an
   /// unbalanced body (surface to surface) relax with it.
   double neighbourhood_diameters = 1.0;
-  int max_rounds = 3;                    ///< neighbourhood growths before a global settle
+  /// Neighbourhood settles before a global one; 0: none (admissible or the
+  /// whole specimen). Measured slower than the global settle (README).
+  int max_rounds = 0;
+  /// More unbalanced fragments than this share (or the platen): settle whole.
+  double max_unbalanced_share = 0.05;
   int region_check_every = 25;           ///< steps between the neighbourhood's checks
   double region_motion_tolerance = 1e-5; ///< per step, relative to the reference length
   double reference_length_m = 1e-3;      ///< typically the smallest cell radius
   double stress_Pa = 1e6;                ///< sets the imbalance scale
   ContactStiffness stiffness;            ///< of the min-energy solve
+  /// Where every fragment centre must stay (the box of the scene); outside,
+  /// or a non-finite pose, or an overlap beyond max_overlap_ratio x the
+  /// reference length, and the relaxation throws UnstableError.
+  Vec2 container_min_m = Vec2::Constant(-1e300);
+  Vec2 container_max_m = Vec2::Constant(1e300);
+  double max_overlap_ratio = 0.5;
+};
+
+/// A relaxation that went numerically unstable: the message says what and where.
+class UnstableError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
 };
 
 /// What one relaxation did.
@@ -102,6 +119,9 @@ private:
   void addNeighbourhood(const std::vector<int> &seeds, std::vector<char> &region) const;
   double boundingRadius_m(int fragment) const;
   long settleRegion();
+  RelaxReport globalFallback(RelaxReport report);
+  /// Throws UnstableError if the world left the physical range.
+  void checkStable() const;
 
   World &world_;
   RelaxDef def_;

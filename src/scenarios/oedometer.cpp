@@ -156,6 +156,8 @@ void OedometerTest::build() {
   relax.reference_length_m = min_cell_radius_m_;
   relax.stress_Pa = def_.stress_Pa;
   relax.stiffness = def_.contact;
+  relax.container_min_m = Vec2(0.0, 0.0); // walls and the bottom platen: no centre beyond them
+  relax.container_max_m = Vec2(W, 1e300);
   relaxer_ = std::make_unique<Relaxer>(*world_, relax,
                                        PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
   if (def_.probe_defect) {
@@ -465,7 +467,7 @@ OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn 
     const bool last = jump.crack < 0 || jump.jump_s >= remaining_s;
     // With no subcritical crack left nothing changes any more: the run ends now.
     const double jump_s = jump.crack < 0 ? 0.0 : std::min(jump.jump_s, remaining_s);
-    growCracks(def_.crack, loaded, jump_s);
+    growCracks(def_.crack, loaded, jump_s, last ? -1 : jump.crack);
     for (std::size_t i = 0; i < cracks.size(); ++i) {
       world_->particle(cracks[i].particle).crack_half_length_m[cracks[i].bond] =
           loaded[i].half_length_m;

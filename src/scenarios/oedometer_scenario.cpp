@@ -90,9 +90,9 @@ std::vector<ParamSpec> oedometerParams() {
       numberParam("numerics.damping_per_step", "", "velocity lost per step", d.damping_per_step,
                   0.0, 0.9),
       choiceParam("numerics.profile",
-                  "default: after a failure, no settle where every body stays balanced, else "
-                  "Box2D relaxes the unbalanced bodies' neighbourhood (growing), checked over the "
-                  "whole specimen; global: the whole specimen after every failure (the paper's "
+                  "default: after a failure, no settle where the min-energy solve balances every "
+                  "load-bearing body, else as global; global: the whole specimen after every "
+                  "failure (the paper's "
                   "criterion); reference: as global with tolerances / 10 and step cap x 5",
                   "default", {"default", "global", "reference"}),
       numberParam("numerics.strain_tolerance", "",
@@ -116,6 +116,10 @@ std::vector<ParamSpec> oedometerParams() {
                   "default profile: fragments within this many particle diameters of an "
                   "unbalanced body relax with it",
                   d.relax.neighbourhood_diameters, 0.0, 1e3),
+      integerParam("numerics.neighbourhood_rounds",
+                   "default profile: neighbourhood settles (others held) before a whole-specimen "
+                   "one; 0: none",
+                   d.relax.max_rounds, 0, 100),
       integerParam("numerics.velocity_iterations", "Box2D velocity iterations",
                    d.velocity_iterations, 1, 10000),
       integerParam("numerics.position_iterations", "Box2D position iterations",
@@ -406,6 +410,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   relax.max_settle_steps = int(p.integer("numerics.max_settle_steps"));
   relax.imbalance_tolerance = p.number("numerics.imbalance_tolerance");
   relax.neighbourhood_diameters = p.number("numerics.neighbourhood_diameters");
+  relax.max_rounds = int(p.integer("numerics.neighbourhood_rounds"));
   d.probe_defect = p.flag("numerics.defect_probe");
   if (relax.profile == RelaxProfile::reference) {
     relax.strain_tolerance /= 10.0;

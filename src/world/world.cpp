@@ -307,25 +307,24 @@ void World::updateContacts() {
   readContactList();
 }
 
+std::size_t World::ImpulseKeyHash::operator()(const ImpulseKey &k) const {
+  return std::hash<const void *>()(std::get<0>(k)) * 31 +
+         std::hash<const void *>()(std::get<1>(k)) * 7 + std::get<2>(k);
+}
+
 void World::hold(const std::vector<char> &held_fragment, const std::vector<char> &held_boundary) {
-  // Impulses by (fixture, fixture, feature): SetType destroys a body's
-  // contacts, and the recreated ones would otherwise start from zero.
-  using Key = std::tuple<const b2Fixture *, const b2Fixture *, uint32>;
-  struct KeyHash {
-    std::size_t operator()(const Key &k) const {
-      return std::hash<const void *>()(std::get<0>(k)) * 31 +
-             std::hash<const void *>()(std::get<1>(k)) * 7 + std::get<2>(k);
-    }
-  };
-  std::unordered_map<Key, std::pair<float, float>, KeyHash> impulses;
+  // SetType destroys a body's contacts, and contacts between two held bodies
+  // do not exist at all: their impulses are kept here (held bodies do not
+  // move, so they stay valid) and given back when Box2D recreates them.
   for (b2Contact *c = world_->GetContactList(); c; c = c->GetNext()) {
     const b2Manifold *m = c->GetManifold();
     for (int i = 0; i < m->pointCount; ++i)
-      impulses[{c->GetFixtureA(), c->GetFixtureB(), m->points[i].id.key}] = {
+      held_impulses_[{c->GetFixtureA(), c->GetFixtureB(), m->points[i].id.key}] = {
           m->points[i].normalImpulse, m->points[i].tangentImpulse};
   }
-  bool changed = false;
+  bool changed = false, any_held = false;
   auto setType = [&](b2Body *body, bool held) {
+    any_held |= held;
     const b2BodyType type = held ? b2_staticBody : b2_dynamicBody;
     if (body->GetType() == type) return;
     body->SetType(type);
@@ -337,19 +336,21 @@ void World::hold(const std::vector<char> &held_fragment, const std::vector<char>
   for (int i = 0; i < int(boundaries_.size()); ++i)
     if (boundaryIsForceControlled(i))
       setType(boundaries_[i], i < int(held_boundary.size()) && held_boundary[i]);
-  if (!changed) return;
-  auto &manager = const_cast<b2ContactManager &>(world_->GetContactManager());
-  manager.FindNewContacts();
-  manager.Collide();
-  for (b2Contact *c = world_->GetContactList(); c; c = c->GetNext()) {
-    b2Manifold *m = c->GetManifold();
-    for (int i = 0; i < m->pointCount; ++i) {
-      auto it = impulses.find({c->GetFixtureA(), c->GetFixtureB(), m->points[i].id.key});
-      if (it == impulses.end()) continue;
-      m->points[i].normalImpulse = it->second.first;
-      m->points[i].tangentImpulse = it->second.second;
+  if (changed) {
+    auto &manager = const_cast<b2ContactManager &>(world_->GetContactManager());
+    manager.FindNewContacts();
+    manager.Collide();
+    for (b2Contact *c = world_->GetContactList(); c; c = c->GetNext()) {
+      b2Manifold *m = c->GetManifold();
+      for (int i = 0; i < m->pointCount; ++i) {
+        auto it = held_impulses_.find({c->GetFixtureA(), c->GetFixtureB(), m->points[i].id.key});
+        if (it == held_impulses_.end()) continue;
+        m->points[i].normalImpulse = it->second.first;
+        m->points[i].tangentImpulse = it->second.second;
+      }
     }
   }
+  if (!any_held) held_impulses_.clear(); // everything is back: no contact is missing
 }
 
 bool World::isHeld(int fragment) const {

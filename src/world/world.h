@@ -7,11 +7,15 @@
 #include "fracture/split.h"
 #include "units/scale.h"
 
+#include <cstdint>
 #include <memory>
+#include <tuple>
+#include <unordered_map>
 #include <vector>
 
 class b2World;
 class b2Body;
+class b2Fixture;
 
 namespace rc {
 
@@ -148,6 +152,12 @@ private:
   std::vector<double> boundary_mass_kg_;
   b2Body *anchor_ = nullptr; ///< static body the force-controlled boundaries slide on
   std::vector<ContactPoint> contacts_;
+  /// Warm-start impulses of contacts that hold() destroyed, by fixture pair and feature.
+  using ImpulseKey = std::tuple<const b2Fixture *, const b2Fixture *, std::uint32_t>;
+  struct ImpulseKeyHash {
+    std::size_t operator()(const ImpulseKey &k) const;
+  };
+  std::unordered_map<ImpulseKey, std::pair<float, float>, ImpulseKeyHash> held_impulses_;
 };
 
 /// Net force that fragments exert on a boundary through the given contacts, N per m.

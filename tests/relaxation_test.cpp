@@ -1,0 +1,153 @@
+#include "relax/relaxation.h"
+#include "scenarios/oedometer_scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <box2d/b2_settings.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace rc;
+
+namespace {
+
+// One 37-cell cluster (D = 18 mm) on a fixed floor under a force-controlled
+// platen, gravity on, Box2D in mm: the smallest scene with a load path.
+struct PlatenScene {
+  static constexpr double kDiameter_m = 0.018;
+  static constexpr double kForce_N = 2e4; // platen load, N per m (about 1 MPa on the particle)
+  std::unique_ptr<World> world;
+  int platen = -1;
+  double top_m = 0.0; ///< initial platen surface
+
+  PlatenScene() {
+    WorldDef def;
+    def.gravity_m_per_s2 = Vec2(0.0, -9.81);
+    def.time_step_s = 2e-5; // a dt^2 about 0.01 cell radius under the platen load
+    def.linear_damping_per_s = def.angular_damping_per_s = 0.05 / def.time_step_s;
+    world = std::make_unique<World>(def);
+    Particle particle;
+    particle.geometry = makeCluster("c", kDiameter_m);
+    particle.bond_intact.assign(particle.geometry.bonds.size(), 1);
+    particle.crack_half_length_m.assign(particle.geometry.bonds.size(), 0.0);
+    double low = 1e9, high = -1e9;
+    for (const Vec2 &c : particle.geometry.cell_centres_m) {
+      low = std::min(low, c.y());
+      high = std::max(high, c.y());
+    }
+    const double r = particle.geometry.cell_radius_m, lift = 2.0 * r - low; // bottom 1 r up
+    world->addParticle(particle, Pose{Vec2(0.0, lift), 0.0});
+    world->addBoundary({0.0, -0.005}, {0.05, 0.005}, BoundaryMotion::fixed, 0.7);
+    top_m = lift + high + 2.0 * r;
+    platen = world->addBoundary({0.0, top_m + 0.005}, {0.05, 0.005},
+                                BoundaryMotion::force_controlled, 0.7, 0.01);
+    world->setBoundaryForce(platen, -(kForce_N - world->boundaryMass_kg(platen) * 9.81));
+  }
+  PlatenTarget target() const {
+    return {platen, kForce_N, 0.0,
+            [this] { return world->boundaryPosition_m(platen).y() - 0.005; }};
+  }
+  RelaxDef relaxDef() const {
+    RelaxDef def;
+    def.reference_length_m = cellRadiusForDiameter_m(kDiameter_m);
+    def.stress_Pa = kForce_N / kDiameter_m;
+    def.max_settle_steps = 40000;
+    return def;
+  }
+};
+
+double platenCarried_N(const std::vector<ContactPoint> &forces, int platen) {
+  return boundaryContactForce_N(forces, platen).y();
+}
+
+} // namespace
+
+// At rest nothing is out of balance: no step is taken, and the min-energy
+// forces it returns carry the platen load (1e-6, the solve's softness).
+TEST(Relaxation, BalancedSceneNeedsNoSettle) {
+  PlatenScene scene;
+  Relaxer relaxer(*scene.world, scene.relaxDef(), scene.target());
+  ASSERT_TRUE(relaxer.settleAll().converged);
+  const RelaxReport report = relaxer.relaxAfterChange();
+  EXPECT_TRUE(report.skipped);
+  EXPECT_EQ(report.steps, 0);
+  ASSERT_FALSE(report.forces.empty());
+  const double weight_N = scene.world->boundaryMass_kg(scene.platen) * 9.81;
+  EXPECT_NEAR(platenCarried_N(report.forces, scene.platen), PlatenScene::kForce_N,
+              1e-6 * PlatenScene::kForce_N + weight_N);
+}
+
+// Rigid statics is homogeneous: a doubled platen load leaves the particle
+// balanced (no step), and the forces carry exactly the new load.
+TEST(Relaxation, DoubledLoadStaysAdmissible) {
+  PlatenScene scene;
+  Relaxer relaxer(*scene.world, scene.relaxDef(), scene.target());
+  ASSERT_TRUE(relaxer.settleAll().converged);
+  const double doubled_N = 2.0 * PlatenScene::kForce_N;
+  const double weight_N = scene.world->boundaryMass_kg(scene.platen) * 9.81;
+  scene.world->setBoundaryForce(scene.platen, -(doubled_N - weight_N));
+  relaxer.setAppliedForce(doubled_N);
+  const RelaxReport report = relaxer.relaxAfterChange();
+  EXPECT_TRUE(report.skipped);
+  EXPECT_EQ(report.steps, 0);
+  EXPECT_NEAR(platenCarried_N(report.forces, scene.platen), doubled_N, 1e-6 * doubled_N + weight_N);
+}
+
+// Holding leaves poses exactly in place, and a release restores the contacts'
+// warm-start impulses exactly (Box2D recreates the contacts in between).
+TEST(Relaxation, HoldKeepsPosesAndWarmStarts) {
+  PlatenScene scene;
+  Relaxer relaxer(*scene.world, scene.relaxDef(), scene.target());
+  ASSERT_TRUE(relaxer.settleAll().converged);
+  scene.world->updateContacts();
+  const std::vector<ContactPoint> before = scene.world->contacts();
+  const Pose pose = scene.world->fragmentPose(0);
+  scene.world->hold({1}, {0, 1});
+  EXPECT_TRUE(scene.world->isHeld(0));
+  for (int i = 0; i < 20; ++i) scene.world->step();
+  EXPECT_EQ(scene.world->fragmentPose(0).position_m, pose.position_m);
+  scene.world->hold({}, {});
+  EXPECT_FALSE(scene.world->isHeld(0));
+  scene.world->updateContacts();
+  const std::vector<ContactPoint> &after = scene.world->contacts();
+  ASSERT_EQ(after.size(), before.size());
+  double total_before = 0.0, total_after = 0.0;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    total_before += before[i].normal_force_N;
+    total_after += after[i].normal_force_N;
+  }
+  EXPECT_GT(total_before, 0.0);
+  EXPECT_EQ(total_after, total_before);
+}
+
+// A fragment outside the scene's box is reported as instability, not carried on.
+TEST(Relaxation, LeavingTheBoxIsAnError) {
+  PlatenScene scene;
+  RelaxDef def = scene.relaxDef();
+  def.container_max_m = Vec2(1.0, 0.002); // the particle's centre sits near 9 mm
+  Relaxer relaxer(*scene.world, def, scene.target());
+  EXPECT_THROW(relaxer.settleAll(), UnstableError);
+}
+
+// Stress test: a tiny specimen at 8 MPa (cascades of simultaneous failures,
+// one-cell chips): finite, inside the box, overlaps bounded, balanced platen.
+TEST(Relaxation, HighStressSpecimenStaysPhysical) {
+  const RunContext context = resolveScenario(
+      std::string(ROCKCREEP_SOURCE_DIR) + "/scenarios/oedometer_small.toml",
+      {"sample.width_m=0.035", "sample.height_m=0.035", "test.max_events=40", "test.stress_Pa=8e6"},
+      "/tmp/unused");
+  const OedometerDef def = oedometerDef(context.params, context.scenario_file);
+  const OedometerResult r = runOedometer(def, 2);
+  ASSERT_GT(r.failures.size(), 10u);
+  const double r_min = cellRadiusForDiameter_m(0.005);
+  for (const CreepRow &row : r.creep) {
+    EXPECT_TRUE(std::isfinite(row.axial_strain));
+    EXPECT_LT(row.max_overlap_m, 0.05 * r_min);
+  }
+  for (const FragmentRecord &f : r.fragments_final) {
+    EXPECT_GT(f.centroid_m.x(), 0.0);
+    EXPECT_LT(f.centroid_m.x(), def.width_m);
+    EXPECT_GT(f.centroid_m.y(), 0.0);
+  }
+}
