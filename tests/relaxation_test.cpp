@@ -50,6 +50,7 @@ struct PlatenScene {
   }
   RelaxDef relaxDef() const {
     RelaxDef def;
+    def.profile = RelaxProfile::admissible;
     def.reference_length_m = cellRadiusForDiameter_m(kDiameter_m);
     def.stress_Pa = kForce_N / kDiameter_m;
     def.max_settle_steps = 40000;
@@ -132,11 +133,14 @@ TEST(Relaxation, LeavingTheBoxIsAnError) {
 
 // Stress test: a tiny specimen at 8 MPa (cascades of simultaneous failures,
 // one-cell chips): finite, inside the box, overlaps bounded, balanced platen.
-TEST(Relaxation, HighStressSpecimenStaysPhysical) {
-  const RunContext context = resolveScenario(
-      std::string(ROCKCREEP_SOURCE_DIR) + "/scenarios/oedometer_small.toml",
-      {"sample.width_m=0.035", "sample.height_m=0.035", "test.max_events=40", "test.stress_Pa=8e6"},
-      "/tmp/unused");
+class HighStress : public testing::TestWithParam<const char *> {};
+
+TEST_P(HighStress, SpecimenStaysPhysical) {
+  const RunContext context =
+      resolveScenario(std::string(ROCKCREEP_SOURCE_DIR) + "/scenarios/oedometer_small.toml",
+                      {"sample.width_m=0.035", "sample.height_m=0.035", "test.max_events=40",
+                       "test.stress_Pa=8e6", std::string("numerics.profile=") + GetParam()},
+                      "/tmp/unused");
   const OedometerDef def = oedometerDef(context.params, context.scenario_file);
   const OedometerResult r = runOedometer(def, 2);
   ASSERT_GT(r.failures.size(), 10u);
@@ -151,3 +155,5 @@ TEST(Relaxation, HighStressSpecimenStaysPhysical) {
     EXPECT_GT(f.centroid_m.y(), 0.0);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Relaxation, HighStress, testing::Values("default", "admissible"));

@@ -14,7 +14,7 @@ constexpr double kRattlerLoadRatio =
 
 bool parseRelaxProfile(std::string_view text, RelaxProfile &out) {
   for (RelaxProfile profile :
-       {RelaxProfile::standard, RelaxProfile::global, RelaxProfile::reference})
+       {RelaxProfile::whole, RelaxProfile::admissible, RelaxProfile::reference})
     if (text == toString(profile)) {
       out = profile;
       return true;
@@ -24,11 +24,11 @@ bool parseRelaxProfile(std::string_view text, RelaxProfile &out) {
 
 const char *toString(RelaxProfile profile) {
   switch (profile) {
-  case RelaxProfile::global:
-    return "global";
+  case RelaxProfile::admissible:
+    return "admissible";
   case RelaxProfile::reference:
     return "reference";
-  case RelaxProfile::standard:
+  case RelaxProfile::whole:
     break;
   }
   return "default";
@@ -161,7 +161,7 @@ RelaxReport Relaxer::settleAll() {
 }
 
 RelaxReport Relaxer::relaxAfterChange() {
-  if (def_.profile != RelaxProfile::standard) return settleAll();
+  if (def_.profile != RelaxProfile::admissible) return settleAll();
   RelaxReport report;
   world_.updateContacts();
   Check check = unbalanced(true);

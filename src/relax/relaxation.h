@@ -5,13 +5,16 @@
 // admissible contact forces exist: every body balanced under its loads with
 // no tension and within the friction cone. The minimum-energy solve
 // (contact/min_energy.h) answers that question at a geometry without moving
-// anything, and names the bodies it cannot balance. The default profile uses
-// it three ways: no settle at all where a split leaves every body balanced;
-// where it does not, Box2D relaxes only the neighbourhood of the unbalanced
-// bodies with everything else held in place, growing it while bodies outside
-// stay unbalanced; and the same check confirms the end state globally. The
-// reference profile settles the whole specimen with tight tolerances after
-// every change, the baseline the default is measured against (bench/).
+// anything, and names the bodies it cannot balance. The default profile
+// settles the whole specimen under the paper's criterion after every change.
+// The admissible profile skips the settle where a split leaves every
+// load-bearing body balanced, and can first relax only the neighbourhood of
+// the unbalanced bodies with everything else held in place, growing it,
+// confirmed by the same check over the whole specimen. Box2D still moves a
+// skipped state by micrometres when it settles it, which changes the top 1 %
+// bond loads by a few percent (bench/, README "Speed and accuracy"), so the
+// admissible profile is an option, not the default. The reference profile is
+// the default with tight tolerances: the baseline both are measured against.
 #pragma once
 
 #include "contact/world_contacts.h"
@@ -25,9 +28,9 @@
 namespace rc {
 
 enum class RelaxProfile {
-  standard, ///< "default": admissibility check, neighbourhood relaxation, global check
-  global,   ///< "global": the whole specimen after every change, the paper's criterion
-  reference ///< "reference": as global with tight tolerances (the scene sets them)
+  whole,      ///< "default": the whole specimen after every change, the paper's criterion
+  admissible, ///< "admissible": no settle where admissible, else neighbourhoods or whole
+  reference   ///< "reference": as default with tight tolerances (the scene sets them)
 };
 bool parseRelaxProfile(std::string_view text, RelaxProfile &out);
 const char *toString(RelaxProfile profile);
@@ -41,7 +44,7 @@ struct PlatenTarget {
 };
 
 struct RelaxDef {
-  RelaxProfile profile = RelaxProfile::standard;
+  RelaxProfile profile = RelaxProfile::whole;
   /// Global settle: the paper's criterion, strain increment over one check
   /// interval / accumulated strain, with the platen's force balance.
   double strain_tolerance = 1e-3;

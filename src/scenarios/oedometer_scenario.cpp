@@ -90,11 +90,12 @@ std::vector<ParamSpec> oedometerParams() {
       numberParam("numerics.damping_per_step", "", "velocity lost per step", d.damping_per_step,
                   0.0, 0.9),
       choiceParam("numerics.profile",
-                  "default: after a failure, no settle where the min-energy solve balances every "
-                  "load-bearing body, else as global; global: the whole specimen after every "
-                  "failure (the paper's "
-                  "criterion); reference: as global with tolerances / 10 and step cap x 5",
-                  "default", {"default", "global", "reference"}),
+                  "default: the whole specimen settles after every failure (the paper's "
+                  "criterion); admissible: no settle where the min-energy solve balances every "
+                  "load-bearing body, else as default (faster, but the top 1 % K_e differ by a "
+                  "few % from the reference: README); reference: as default with tolerances / 10 "
+                  "and step cap x 5",
+                  "default", {"default", "admissible", "reference"}),
       numberParam("numerics.strain_tolerance", "",
                   "equilibrium: strain increment / accumulated strain", d.relax.strain_tolerance,
                   1e-9, 1.0),
@@ -113,13 +114,14 @@ std::vector<ParamSpec> oedometerParams() {
                   "its particle diameter",
                   d.relax.imbalance_tolerance, 1e-12, 1.0),
       numberParam("numerics.neighbourhood_diameters", "",
-                  "default profile: fragments within this many particle diameters of an "
+                  "admissible profile: fragments within this many particle diameters of an "
                   "unbalanced body relax with it",
                   d.relax.neighbourhood_diameters, 0.0, 1e3),
-      integerParam("numerics.neighbourhood_rounds",
-                   "default profile: neighbourhood settles (others held) before a whole-specimen "
-                   "one; 0: none",
-                   d.relax.max_rounds, 0, 100),
+      integerParam(
+          "numerics.neighbourhood_rounds",
+          "admissible profile: neighbourhood settles (others held) before a whole-specimen "
+          "one; 0: none",
+          d.relax.max_rounds, 0, 100),
       integerParam("numerics.velocity_iterations", "Box2D velocity iterations",
                    d.velocity_iterations, 1, 10000),
       integerParam("numerics.position_iterations", "Box2D position iterations",
