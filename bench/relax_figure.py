@@ -21,7 +21,7 @@ def main():
     ensemble_csv, out = sys.argv[1], sys.argv[2]
     defects = dict(arg.split("=", 1) for arg in sys.argv[3:])
     with open(ensemble_csv) as f:
-        rows = list(csv.DictReader(f))
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     # The stress with the most profiles measured.
     counts = {}
     for r in rows:

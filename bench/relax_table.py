@@ -102,8 +102,9 @@ def main():
         print("| metric | " + " | ".join(
             f"{p} (n={len(groups.get((stress, p), []))})" for p in profiles) + " |")
         print("|---" * (len(profiles) + 1) + "|")
+        present = next(p for p in profiles if (stress, p) in groups)
         metrics = [r["metric"] for r in out_rows if r["stress_Pa"] == stress
-                   and r["profile"] == profiles[0]]
+                   and r["profile"] == present]
         for metric in metrics:
             cells = []
             for p in profiles:
