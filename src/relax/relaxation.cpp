@@ -148,11 +148,9 @@ RelaxReport Relaxer::settleAll() {
     const double accumulated = std::max(std::abs(reference_height - gap) / reference_height, 1e-4);
     last_gap = gap;
     const double carried = boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
-    if (increment >= def_.strain_tolerance * accumulated ||
-        std::abs(carried - platen_.applied_force_N) >=
-            def_.force_tolerance * platen_.applied_force_N)
-      return false;
-    return true;
+    return increment < def_.strain_tolerance * accumulated &&
+           std::abs(carried - platen_.applied_force_N) <
+               def_.force_tolerance * platen_.applied_force_N;
   });
   report.steps = settled.steps;
   report.converged = settled.converged;
