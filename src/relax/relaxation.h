@@ -102,7 +102,6 @@ public:
   /// A new load on the platen (loading to the creep stress).
   void setAppliedForce(double force_N) { platen_.applied_force_N = force_N; }
   void setReferenceHeight(double height_m) { platen_.reference_height_m = height_m; }
-  const RelaxDef &def() const { return def_; }
 
   /// The whole specimen under the paper's criterion (preparation, loading,
   /// and every event with the reference profile).
