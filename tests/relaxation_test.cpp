@@ -74,9 +74,8 @@ TEST(Relaxation, BalancedSceneNeedsNoSettle) {
   EXPECT_TRUE(report.skipped);
   EXPECT_EQ(report.steps, 0);
   ASSERT_FALSE(report.forces.empty());
-  const double weight_N = scene.world->boundaryMass_kg(scene.platen) * 9.81;
   EXPECT_NEAR(platenCarried_N(report.forces, scene.platen), PlatenScene::kForce_N,
-              1e-6 * PlatenScene::kForce_N + weight_N);
+              1e-6 * PlatenScene::kForce_N);
 }
 
 // Rigid statics is homogeneous: a doubled platen load leaves the particle
@@ -92,7 +91,7 @@ TEST(Relaxation, DoubledLoadStaysAdmissible) {
   const RelaxReport report = relaxer.relaxAfterChange();
   EXPECT_TRUE(report.skipped);
   EXPECT_EQ(report.steps, 0);
-  EXPECT_NEAR(platenCarried_N(report.forces, scene.platen), doubled_N, 1e-6 * doubled_N + weight_N);
+  EXPECT_NEAR(platenCarried_N(report.forces, scene.platen), doubled_N, 1e-6 * doubled_N);
 }
 
 // Holding leaves poses exactly in place, and a release restores the contacts'

@@ -71,6 +71,10 @@ double ClusterGeometry::cellArea_m2() const {
   return cell_shape == CellShape::disk ? std::numbers::pi * r * r : 2.0 * std::sqrt(3.0) * r * r;
 }
 
+double ClusterGeometry::cellExtent_m() const {
+  return cell_shape == CellShape::disk ? cell_radius_m : 2.0 * cell_radius_m / std::sqrt(3.0);
+}
+
 std::vector<Vec2> ClusterGeometry::hexagonOutline_m(int cell) const {
   // Faces face the six neighbours (0, 60, ... deg), so vertices sit at 30 + 60 k
   // deg on the circumradius 2r/sqrt(3).

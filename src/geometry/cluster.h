@@ -39,6 +39,9 @@ struct ClusterGeometry {
   int cellCount() const { return int(cell_centres_m.size()); }
   /// Area of one cell, m^2 (hexagon 2 sqrt(3) r^2, disk pi r^2).
   double cellArea_m2() const;
+  /// Largest distance of a cell's outline from its centre, m: the hexagon's
+  /// circumradius 2r/sqrt(3), or the disk's radius.
+  double cellExtent_m() const;
   /// Outline of one hexagon cell, counter-clockwise, in the particle frame.
   std::vector<Vec2> hexagonOutline_m(int cell) const;
 };

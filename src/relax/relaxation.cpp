@@ -34,6 +34,14 @@ const char *toString(RelaxProfile profile) {
   return "default";
 }
 
+RelaxDef referenceOf(RelaxDef def) {
+  def.profile = RelaxProfile::reference;
+  def.strain_tolerance /= 10.0;
+  def.force_tolerance /= 10.0;
+  def.max_settle_steps *= 5;
+  return def;
+}
+
 Relaxer::Relaxer(World &world, const RelaxDef &def, PlatenTarget platen)
     : world_(world), def_(def), platen_(std::move(platen)) {}
 
@@ -71,12 +79,10 @@ double Relaxer::boundingRadius_m(int fragment) const {
   const ClusterGeometry &g = world_.particle(f.particle).geometry;
   const Pose pose = world_.fragmentPose(fragment);
   const Vec2 centre = world_.fragmentCentre_m(fragment);
-  const double cell_extent =
-      g.cell_shape == CellShape::disk ? g.cell_radius_m : 2.0 * g.cell_radius_m / std::sqrt(3.0);
   double radius = 0.0;
   for (int cell : f.cells)
     radius = std::max(radius, (pose.toWorld(g.cell_centres_m[cell]) - centre).norm());
-  return radius + cell_extent;
+  return radius + g.cellExtent_m();
 }
 
 void Relaxer::addNeighbourhood(const std::vector<int> &seeds, std::vector<char> &region) const {

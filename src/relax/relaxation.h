@@ -82,6 +82,10 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// The reference profile's criteria from the given ones: strain and force
+/// tolerances / 10, step cap x 5.
+RelaxDef referenceOf(RelaxDef def);
+
 /// What one relaxation did.
 struct RelaxReport {
   long steps = 0;

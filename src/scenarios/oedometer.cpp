@@ -161,13 +161,8 @@ void OedometerTest::build() {
   relaxer_ = std::make_unique<Relaxer>(*world_, relax,
                                        PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
   if (def_.probe_defect) {
-    RelaxDef reference = relax;
-    reference.profile = RelaxProfile::reference;
-    reference.strain_tolerance /= 10.0;
-    reference.force_tolerance /= 10.0;
-    reference.max_settle_steps *= 5;
     reference_relaxer_ = std::make_unique<Relaxer>(
-        *world_, reference, PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
+        *world_, referenceOf(relax), PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
   }
 }
 

@@ -414,11 +414,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   relax.neighbourhood_diameters = p.number("numerics.neighbourhood_diameters");
   relax.max_rounds = int(p.integer("numerics.neighbourhood_rounds"));
   d.probe_defect = p.flag("numerics.defect_probe");
-  if (relax.profile == RelaxProfile::reference) {
-    relax.strain_tolerance /= 10.0;
-    relax.force_tolerance /= 10.0;
-    relax.max_settle_steps *= 5;
-  }
+  if (relax.profile == RelaxProfile::reference) relax = referenceOf(relax);
   d.velocity_iterations = int(p.integer("numerics.velocity_iterations"));
   d.position_iterations = int(p.integer("numerics.position_iterations"));
   return d;

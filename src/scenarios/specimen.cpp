@@ -21,11 +21,9 @@ double boundingRadius_m(const ClusterGeometry &g, Vec2 &centroid) {
   centroid = Vec2::Zero();
   for (const Vec2 &c : g.cell_centres_m) centroid += c;
   centroid /= g.cellCount();
-  const double cell_extent =
-      g.cell_shape == CellShape::disk ? g.cell_radius_m : 2.0 * g.cell_radius_m / std::sqrt(3.0);
   double radius = 0.0;
   for (const Vec2 &c : g.cell_centres_m)
-    radius = std::max(radius, (c - centroid).norm() + cell_extent);
+    radius = std::max(radius, (c - centroid).norm() + g.cellExtent_m());
   return radius;
 }
 

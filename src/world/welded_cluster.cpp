@@ -1,5 +1,7 @@
 #include "world/welded_cluster.h"
 
+#include "world/box2d_reading.h"
+
 #include <box2d/box2d.h>
 
 #include <algorithm>
@@ -76,24 +78,6 @@ CrushLayout crushLayout(const WeldedCrushDef &def) {
   return layout;
 }
 
-// rc::settle's loop, for a world that is not a World.
-template <class Stepper, class Motion, class Balanced>
-SettleReport settleSteps(Stepper &&step, const SettleCriteria &criteria, Motion &&motion,
-                         Balanced &&balanced) {
-  SettleReport report;
-  while (report.steps < criteria.max_steps) {
-    step();
-    ++report.steps;
-    if (report.steps < criteria.min_steps || report.steps % criteria.check_every != 0) continue;
-    report.motion_ratio = motion(criteria.reference_length_m);
-    if (report.motion_ratio < criteria.motion_tolerance && balanced()) {
-      report.converged = true;
-      break;
-    }
-  }
-  return report;
-}
-
 } // namespace
 
 // Collects the cell-platen impulses Box2D solved in one step (only
@@ -103,23 +87,13 @@ public:
   ContactRecorder(const WorldDef &def, std::vector<ContactPoint> &out) : def_(def), out_(out) {}
 
   void PostSolve(b2Contact *contact, const b2ContactImpulse *impulse) override {
-    const Scale &s = def_.scale;
-    const double dt = def_.time_step_s * s.box2d_time_per_second;
     b2WorldManifold manifold;
     contact->GetWorldManifold(&manifold);
-    const Vec2 normal(manifold.normal.x, manifold.normal.y);
-    for (int i = 0; i < impulse->count; ++i) {
-      ContactPoint point;
-      point.a = fixtureRef(contact->GetFixtureA());
-      point.b = fixtureRef(contact->GetFixtureB());
-      point.point_m = s.toMetres(manifold.points[i]);
-      point.normal = normal.normalized();
-      point.normal_force_N = s.toNewtons(impulse->normalImpulses[i] / dt);
-      point.tangent_force_N = s.toNewtons(impulse->tangentImpulses[i] / dt);
-      point.friction = contact->GetFriction();
-      point.separation_m = s.toMetres(double(manifold.separations[i]));
-      out_.push_back(point);
-    }
+    for (int i = 0; i < impulse->count; ++i)
+      out_.push_back(box2d_reading::contactPoint(
+          contact, manifold, i, impulse->normalImpulses[i], impulse->tangentImpulses[i],
+          fixtureRef(contact->GetFixtureA()), fixtureRef(contact->GetFixtureB()), def_.scale,
+          def_.time_step_s * def_.scale.box2d_time_per_second));
   }
 
 private:
@@ -294,18 +268,8 @@ std::vector<CellLoad> WeldedCluster::platenLoads() const {
 }
 
 double WeldedCluster::maxStepMotionRatio(double reference_length_m) const {
-  const Scale &s = def_.scale;
-  const double dt = def_.time_step_s * s.box2d_time_per_second;
-  double largest = 0.0;
-  for (const b2Body *body = world_->GetBodyList(); body; body = body->GetNext()) {
-    if (body->GetType() != b2_dynamicBody) continue;
-    const double motion =
-        (double(body->GetLinearVelocity().Length()) +
-         std::abs(double(body->GetAngularVelocity())) * s.toBox2dLength(reference_length_m)) *
-        dt;
-    largest = std::max(largest, s.toMetres(motion) / reference_length_m);
-  }
-  return largest;
+  return box2d_reading::maxStepMotionRatio(
+      *world_, def_.scale, def_.time_step_s * def_.scale.box2d_time_per_second, reference_length_m);
 }
 
 double WeldedCluster::maxWeldGap_m() const {
@@ -334,12 +298,10 @@ WeldedCrush::WeldedCrush(const WeldedCrushDef &def) : def_(def) {
 
 SettleReport WeldedCrush::settle() {
   WeldedCluster &cluster = *cluster_;
-  return settleSteps([&] { cluster.step(); }, def_.settle,
-                     [&](double length_m) { return cluster.maxStepMotionRatio(length_m); },
-                     [&] {
-                       const double carried = boundaryContactForce_N(cluster.contacts(), top_).y();
-                       return std::abs(carried - hold_force_N_) < 1e-3 * hold_force_N_;
-                     });
+  return rc::settle(cluster, def_.settle, [&] {
+    const double carried = boundaryContactForce_N(cluster.contacts(), top_).y();
+    return std::abs(carried - hold_force_N_) < 1e-3 * hold_force_N_;
+  });
 }
 
 void WeldedCrush::step(int steps) {

@@ -1,5 +1,7 @@
 #include "world/world.h"
 
+#include "world/box2d_reading.h"
+
 #include <box2d/box2d.h>
 
 #include <cmath>
@@ -14,18 +16,6 @@ namespace {
 
 // Body user data: fragment id + 1 in the low half, boundary id + 1 above it.
 constexpr uintptr_t kBoundaryTag = uintptr_t(1) << 32;
-
-// Box2D rounds every polygon by a skin of b2_polygonRadius and reports
-// separations between the rounded shapes; a cell's true surface is the
-// polygon itself (a circle's radius is its true surface).
-double skinOf(const b2Fixture *fixture) {
-  return fixture->GetType() == b2Shape::e_polygon ? double(fixture->GetShape()->m_radius) : 0.0;
-}
-
-// Gap between the true surfaces of a contact point, Box2D units.
-double trueSeparation(const b2Contact *contact, float separation) {
-  return double(separation) + skinOf(contact->GetFixtureA()) + skinOf(contact->GetFixtureB());
-}
 
 BodyRef bodyRef(b2Fixture *fixture) {
   BodyRef ref;
@@ -66,19 +56,11 @@ public:
   void PostSolve(b2Contact *contact, const b2ContactImpulse *impulse) override {
     b2WorldManifold manifold;
     contact->GetWorldManifold(&manifold);
-    const Vec2 normal(manifold.normal.x, manifold.normal.y);
-    for (int i = 0; i < impulse->count; ++i) {
-      ContactPoint point;
-      point.a = bodyRef(contact->GetFixtureA());
-      point.b = bodyRef(contact->GetFixtureB());
-      point.point_m = scale_.toMetres(manifold.points[i]);
-      point.normal = normal.normalized();
-      point.normal_force_N = scale_.toNewtons(impulse->normalImpulses[i] / time_step_box2d_);
-      point.tangent_force_N = scale_.toNewtons(impulse->tangentImpulses[i] / time_step_box2d_);
-      point.friction = contact->GetFriction();
-      point.separation_m = scale_.toMetres(trueSeparation(contact, manifold.separations[i]));
-      out_.push_back(point);
-    }
+    for (int i = 0; i < impulse->count; ++i)
+      out_.push_back(
+          box2d_reading::contactPoint(contact, manifold, i, impulse->normalImpulses[i],
+                                      impulse->tangentImpulses[i], bodyRef(contact->GetFixtureA()),
+                                      bodyRef(contact->GetFixtureB()), scale_, time_step_box2d_));
   }
 
 private:
@@ -273,37 +255,32 @@ void World::step() {
 }
 
 void World::readContactList() {
-  const Scale &s = def_.scale;
-  const double dt = def_.time_step_s * s.box2d_time_per_second;
+  const double dt = def_.time_step_s * def_.scale.box2d_time_per_second;
   contacts_.clear();
   for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext()) {
     if (!contact->IsTouching() || !contact->IsEnabled()) continue;
     const b2Manifold *manifold = contact->GetManifold();
     b2WorldManifold world_manifold;
     contact->GetWorldManifold(&world_manifold);
-    const Vec2 normal = Vec2(world_manifold.normal.x, world_manifold.normal.y).normalized();
-    for (int i = 0; i < manifold->pointCount; ++i) {
-      ContactPoint point;
-      point.a = bodyRef(contact->GetFixtureA());
-      point.b = bodyRef(contact->GetFixtureB());
-      point.point_m = s.toMetres(world_manifold.points[i]);
-      point.normal = normal;
-      point.normal_force_N = s.toNewtons(manifold->points[i].normalImpulse / dt);
-      point.tangent_force_N = s.toNewtons(manifold->points[i].tangentImpulse / dt);
-      point.friction = contact->GetFriction();
-      point.separation_m = s.toMetres(trueSeparation(contact, world_manifold.separations[i]));
-      contacts_.push_back(point);
-    }
+    for (int i = 0; i < manifold->pointCount; ++i)
+      contacts_.push_back(box2d_reading::contactPoint(
+          contact, world_manifold, i, manifold->points[i].normalImpulse,
+          manifold->points[i].tangentImpulse, bodyRef(contact->GetFixtureA()),
+          bodyRef(contact->GetFixtureB()), def_.scale, dt));
   }
 }
 
-void World::updateContacts() {
+void World::collideNow() {
   // What Box2D's Step does before it moves anything: pairs of moved or new
   // proxies become contacts, and every contact's manifold is recomputed (old
   // impulses kept by feature id for warm starting).
   auto &manager = const_cast<b2ContactManager &>(world_->GetContactManager());
   manager.FindNewContacts();
   manager.Collide();
+}
+
+void World::updateContacts() {
+  collideNow();
   readContactList();
 }
 
@@ -337,9 +314,7 @@ void World::hold(const std::vector<char> &held_fragment, const std::vector<char>
     if (boundaryIsForceControlled(i))
       setType(boundaries_[i], i < int(held_boundary.size()) && held_boundary[i]);
   if (changed) {
-    auto &manager = const_cast<b2ContactManager &>(world_->GetContactManager());
-    manager.FindNewContacts();
-    manager.Collide();
+    collideNow();
     for (b2Contact *c = world_->GetContactList(); c; c = c->GetNext()) {
       b2Manifold *m = c->GetManifold();
       for (int i = 0; i < m->pointCount; ++i) {
@@ -393,19 +368,8 @@ double World::boundaryMass_kg(int boundary) const {
 }
 
 double World::maxStepMotionRatio(double reference_length_m) const {
-  const Scale &s = def_.scale;
-  const double dt = def_.time_step_s * s.box2d_time_per_second;
-  double largest = 0.0;
-  for (const b2Body *body = world_->GetBodyList(); body; body = body->GetNext()) {
-    if (body->GetType() != b2_dynamicBody) continue;
-    // Translation plus the rotation felt one reference length from the centre.
-    const double motion =
-        (double(body->GetLinearVelocity().Length()) +
-         std::abs(double(body->GetAngularVelocity())) * s.toBox2dLength(reference_length_m)) *
-        dt;
-    largest = std::max(largest, s.toMetres(motion) / reference_length_m);
-  }
-  return largest;
+  return box2d_reading::maxStepMotionRatio(
+      *world_, def_.scale, def_.time_step_s * def_.scale.box2d_time_per_second, reference_length_m);
 }
 
 Vec2 World::boundaryPosition_m(int boundary) const {

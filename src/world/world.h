@@ -138,6 +138,7 @@ public:
 
 private:
   b2Body *createFragmentBody(int fragment, const Pose &pose);
+  void collideNow();
   void readContactList();
   class ContactRecorder;
 
@@ -180,9 +181,10 @@ struct SettleReport {
 };
 
 /// Steps until the criteria hold (or max_steps). `balanced` adds a
-/// scene-specific force-balance check on the last step's contacts.
-template <class Balanced>
-SettleReport settle(World &world, const SettleCriteria &criteria, Balanced &&balanced) {
+/// scene-specific force-balance check on the last step's contacts. Any world
+/// with step() and maxStepMotionRatio(length) settles this way.
+template <class Steppable, class Balanced>
+SettleReport settle(Steppable &world, const SettleCriteria &criteria, Balanced &&balanced) {
   SettleReport report;
   while (report.steps < criteria.max_steps) {
     world.step();
