@@ -101,6 +101,23 @@ void benchBondLoads(double side_m) {
   }
 }
 
+// Issue 9: does a settled state stay put when stepped on? The small specimen
+// loaded under each profile, then the top 1 % K_e against further steps.
+void benchDrift() {
+  const std::string file = std::string(ROCKCREEP_SOURCE_DIR) + "/scenarios/oedometer_small.toml";
+  for (const char *profile : {"default", "reference"}) {
+    const RunContext context =
+        resolveScenario(file, {fmt::format("numerics.profile={}", profile)}, "");
+    const OedometerDef def = oedometerDef(context.params, context.scenario_file);
+    for (const DriftRow &d : probeDrift(def, 1, {100, 200, 400, 800, 1600, 3200, 6400})) {
+      const std::string scene = fmt::format("drift_small_{}_{}steps", profile, d.steps);
+      row(scene.c_str(), 1, "top1pct_Ke_change_median", d.top_ke_change_median, "1");
+      row(scene.c_str(), 1, "top1pct_Ke_change_max", d.top_ke_change_max, "1");
+      row(scene.c_str(), 1, "strain_change", d.strain_change, "1");
+    }
+  }
+}
+
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
@@ -225,5 +242,6 @@ int main(int argc, char **argv) {
     benchBondLoads(0.225); // about 550 clusters
   }
   if (!*only || !std::strcmp(only, "weld_bonds")) benchWeldBonds();
+  if (!*only || !std::strcmp(only, "drift")) benchDrift();
   return 0;
 }

@@ -38,6 +38,7 @@ RelaxDef referenceOf(RelaxDef def) {
   def.profile = RelaxProfile::reference;
   def.strain_tolerance /= 10.0;
   def.force_tolerance /= 10.0;
+  def.motion_tolerance /= 10.0;
   def.max_settle_steps *= 5;
   return def;
 }
@@ -137,31 +138,69 @@ void Relaxer::checkStable() const {
 
 RelaxReport Relaxer::settleAll() {
   RelaxReport report;
-  SettleCriteria criteria;
-  criteria.reference_length_m = def_.reference_length_m;
-  criteria.motion_tolerance = 1e300; // rattlers must not stall it: the criteria below decide
-  criteria.min_steps = 2 * def_.check_every;
-  criteria.max_steps = def_.max_settle_steps;
-  criteria.check_every = def_.check_every;
   double last_gap = platen_.gap_m();
   const double reference_height =
       platen_.reference_height_m > 0.0 ? platen_.reference_height_m : last_gap;
-  const SettleReport settled = settle(world_, criteria, [&] {
+  double carried_sum_N = 0.0;
+  std::vector<Pose> window_start = poses();
+  while (report.steps < def_.max_settle_steps) {
+    world_.step();
+    ++report.steps;
+    // One step's contact impulses scatter by about 1 % around the load (the
+    // solver's iterations do not converge them); their mean over the interval
+    // is the platen's momentum balance.
+    carried_sum_N += boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
+    if (report.steps % def_.check_every != 0) continue;
+    const double carried_N = carried_sum_N / def_.check_every;
+    carried_sum_N = 0.0;
+    report.platen_force_N = carried_N;
+    if (report.steps < 2 * def_.check_every) continue;
     const double gap = platen_.gap_m();
     // Paper: strain increment over the accumulated strain below the tolerance
     // (the accumulated strain floored at 1e-4 so a fresh specimen can settle).
     const double increment = std::abs(gap - last_gap) / reference_height;
     const double accumulated = std::max(std::abs(reference_height - gap) / reference_height, 1e-4);
     last_gap = gap;
-    const double carried = boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
-    return increment < def_.strain_tolerance * accumulated &&
-           std::abs(carried - platen_.applied_force_N) <
-               def_.force_tolerance * platen_.applied_force_N;
-  });
-  report.steps = settled.steps;
-  report.converged = settled.converged;
+    const bool still =
+        loadBearingMotion_m(window_start) <= def_.motion_tolerance * def_.reference_length_m;
+    window_start = poses();
+    if (increment < def_.strain_tolerance * accumulated &&
+        std::abs(carried_N - platen_.applied_force_N) <
+            def_.force_tolerance * platen_.applied_force_N &&
+        still) {
+      report.converged = true;
+      break;
+    }
+  }
   checkStable();
   return report;
+}
+
+std::vector<Pose> Relaxer::poses() const {
+  std::vector<Pose> out(world_.fragments().size());
+  if (def_.motion_tolerance <= 0.0) return out;
+  for (int id : world_.aliveFragments()) out[id] = world_.fragmentPose(id);
+  return out;
+}
+
+double Relaxer::loadBearingMotion_m(const std::vector<Pose> &since) const {
+  if (def_.motion_tolerance <= 0.0) return 0.0;
+  std::vector<double> carried_N(world_.fragments().size(), 0.0);
+  for (const ContactPoint &c : world_.contacts())
+    for (const BodyRef &ref : {c.a, c.b})
+      if (ref.fragment >= 0) carried_N[ref.fragment] += std::abs(c.normal_force_N);
+  const double g = world_.def().gravity_m_per_s2.norm();
+  double largest_m = 0.0;
+  for (int id : world_.aliveFragments()) {
+    if (id >= int(since.size())) return 1e300; // new since the window began: not settled
+    if (carried_N[id] <= kRattlerLoadRatio * world_.fragmentMass_kg(id) * g) continue;
+    const Pose now = world_.fragmentPose(id);
+    const double radius_m =
+        0.5 * world_.particle(world_.fragments()[id].particle).geometry.diameter_m;
+    largest_m = std::max(largest_m, (now.position_m - since[id].position_m).norm() +
+                                        std::abs(now.angle_rad - since[id].angle_rad) * radius_m);
+  }
+  return largest_m;
 }
 
 RelaxReport Relaxer::relaxAfterChange() {
@@ -218,6 +257,7 @@ RelaxReport Relaxer::globalFallback(RelaxReport report) {
   const RelaxReport global = settleAll();
   report.steps += global.steps;
   report.converged = global.converged;
+  report.platen_force_N = global.platen_force_N;
   report.global_fallback = true;
   return report;
 }

@@ -21,6 +21,7 @@
 #include "world/world.h"
 
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <string_view>
 #include <vector>
@@ -46,11 +47,18 @@ struct PlatenTarget {
 struct RelaxDef {
   RelaxProfile profile = RelaxProfile::whole;
   /// Global settle: the paper's criterion, strain increment over one check
-  /// interval / accumulated strain, with the platen's force balance.
+  /// interval / accumulated strain, with the platen's force balance and the
+  /// load-bearing bodies at rest.
   double strain_tolerance = 1e-3;
-  double force_tolerance = 1e-3; ///< |platen contact force - applied| / applied
-  int check_every = 50;          ///< steps between checks
-  int max_settle_steps = 20000;  ///< cap per settle, with a warning
+  /// |platen contact force - applied| / applied, the force averaged over the
+  /// check interval.
+  double force_tolerance = 1e-3;
+  /// Largest displacement of a load-bearing body over one check interval
+  /// (centre, plus rotation x half its particle's diameter) / reference
+  /// length; 0: not checked. 1e-2 of the smallest cell radius is about 1 um.
+  double motion_tolerance = 1e-2;
+  int check_every = 50;         ///< steps between checks
+  int max_settle_steps = 20000; ///< cap per settle, with a warning
   /// A load-bearing body is balanced when what the contact forces cannot
   /// balance is below this share of the contact force it carries (sum of |f|,
   /// at least stress x its particle diameter).
@@ -82,8 +90,8 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-/// The reference profile's criteria from the given ones: strain and force
-/// tolerances / 10, step cap x 5.
+/// The reference profile's criteria from the given ones: strain, force and
+/// motion tolerances / 10, step cap x 5.
 RelaxDef referenceOf(RelaxDef def);
 
 /// What one relaxation did.
@@ -94,6 +102,9 @@ struct RelaxReport {
   bool global_fallback = false;
   int rounds = 0;           ///< neighbourhood settles
   int region_fragments = 0; ///< fragments in the largest neighbourhood
+  /// Contact force on the platen, mean over the last check interval of a
+  /// global settle, N per m (NaN where no global settle ran).
+  double platen_force_N = std::numeric_limits<double>::quiet_NaN();
   /// Min-energy forces at the final geometry, for contacts() of the world,
   /// where the last check computed them over every body (else empty).
   std::vector<ContactPoint> forces;
@@ -122,6 +133,11 @@ private:
   };
   /// Min-energy over the bodies not held, at the world's current contacts.
   Check unbalanced(bool keep_forces);
+  /// Poses of the alive fragments, by id (empty poses if motion is not checked).
+  std::vector<Pose> poses() const;
+  /// Largest motion since the given poses of a body that carries more than a
+  /// rattler, m.
+  double loadBearingMotion_m(const std::vector<Pose> &since) const;
   void addNeighbourhood(const std::vector<int> &seeds, std::vector<char> &region) const;
   double boundingRadius_m(int fragment) const;
   long settleRegion();

@@ -29,6 +29,12 @@ double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+struct TopKeChange {
+  double median = 0.0, max = 0.0;
+};
+TopKeChange topKeChange(const std::vector<CrackEvaluation> &before,
+                        const std::vector<CrackEvaluation> &after);
+
 class OedometerTest {
 public:
   OedometerTest(const OedometerDef &def, std::uint64_t seed)
@@ -36,12 +42,13 @@ public:
   OedometerResult run(const std::string &vtk_dir, const ProgressFn &progress);
   std::vector<BondLoadProbe> probe(const std::vector<double> &stresses_Pa,
                                    const std::vector<BondLoadModel> &models, bool cold_start);
+  std::vector<DriftRow> drift(const std::vector<long> &step_counts);
 
 private:
   void build();
   long prepare();
   long loadTo(double stress_Pa);
-  long settleEquilibrium();
+  long settleEquilibrium(Relaxer &relaxer);
   long relaxAfterFailures();
   void probeDefect(const RelaxReport &fast, double strain_before);
   std::vector<CrackEvaluation> evaluate();
@@ -64,8 +71,11 @@ private:
   Rng rng_;
   std::unique_ptr<World> world_;
   std::unique_ptr<Relaxer> relaxer_;
+  /// Loading to a stress: the reference criteria, since the loaded state starts every crack.
+  std::unique_ptr<Relaxer> loading_relaxer_;
   std::unique_ptr<Relaxer> reference_relaxer_; ///< the defect probe's (bench), if asked for
-  std::vector<ContactPoint> relaxed_forces_;   ///< min-energy forces of the last relaxation, if any
+  double platen_force_N_ = 0.0; ///< contact force on the platen at the last equilibrium
+  std::vector<ContactPoint> relaxed_forces_; ///< min-energy forces of the last relaxation, if any
   BondLoadSolver bond_loads_;
   OedometerResult result_;
   int top_ = -1;
@@ -160,18 +170,22 @@ void OedometerTest::build() {
   relax.container_max_m = Vec2(W, 1e300);
   relaxer_ = std::make_unique<Relaxer>(*world_, relax,
                                        PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
+  loading_relaxer_ = std::make_unique<Relaxer>(
+      *world_, relax.profile == RelaxProfile::reference ? relax : referenceOf(relax),
+      PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
   if (def_.probe_defect) {
     reference_relaxer_ = std::make_unique<Relaxer>(
         *world_, referenceOf(relax), PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
   }
 }
 
-long OedometerTest::settleEquilibrium() {
+long OedometerTest::settleEquilibrium(Relaxer &relaxer) {
   const auto start = Clock::now();
-  relaxer_->setAppliedForce(applied_force_N_);
-  relaxer_->setReferenceHeight(result_.initial_height_m);
-  const RelaxReport report = relaxer_->settleAll();
+  relaxer.setAppliedForce(applied_force_N_);
+  relaxer.setReferenceHeight(result_.initial_height_m);
+  const RelaxReport report = relaxer.settleAll();
   if (!report.converged) ++result_.warnings_step_cap;
+  platen_force_N_ = report.platen_force_N;
   relaxed_forces_.clear();
   result_.time_settling_s += secondsSince(start);
   return report.steps;
@@ -185,6 +199,7 @@ long OedometerTest::relaxAfterFailures() {
   const double strain_before = (result_.initial_height_m - gap_m()) / result_.initial_height_m;
   RelaxReport report = relaxer_->relaxAfterChange();
   if (!report.converged) ++result_.warnings_step_cap;
+  if (!std::isnan(report.platen_force_N)) platen_force_N_ = report.platen_force_N;
   RelaxCounts &counts = result_.relax_counts;
   ++counts.events;
   counts.skipped += report.skipped;
@@ -200,6 +215,34 @@ long OedometerTest::relaxAfterFailures() {
   result_.time_settling_s += secondsSince(start);
   if (reference_relaxer_) probeDefect(report, strain_before);
   return report.steps;
+}
+
+// Top 1 % of the cracks by K_e in `before`, matched by particle and bond in
+// `after`: the median and largest relative change of their K_e.
+TopKeChange topKeChange(const std::vector<CrackEvaluation> &before,
+                        const std::vector<CrackEvaluation> &after) {
+  std::map<std::pair<int, int>, double> ke_after;
+  for (const CrackEvaluation &c : after)
+    ke_after[{c.particle, c.bond}] = c.mts.equivalent_Pa_sqrt_m;
+  std::vector<const CrackEvaluation *> top;
+  for (const CrackEvaluation &c : before) top.push_back(&c);
+  std::sort(top.begin(), top.end(), [](const auto *a, const auto *b) {
+    return a->mts.equivalent_Pa_sqrt_m > b->mts.equivalent_Pa_sqrt_m;
+  });
+  top.resize(std::min(top.size(), std::max<std::size_t>(1, top.size() / 100)));
+  std::vector<double> change;
+  for (const CrackEvaluation *c : top) {
+    const auto it = ke_after.find({c->particle, c->bond});
+    const double ke = it == ke_after.end() ? 0.0 : it->second;
+    if (c->mts.equivalent_Pa_sqrt_m > 0.0)
+      change.push_back(std::abs(ke / c->mts.equivalent_Pa_sqrt_m - 1.0));
+  }
+  TopKeChange out;
+  if (change.empty()) return out;
+  std::sort(change.begin(), change.end());
+  out.median = change[change.size() / 2];
+  out.max = change.back();
+  return out;
 }
 
 // Equilibrium defect (bench): continue the relaxed state with the reference
@@ -219,6 +262,7 @@ void OedometerTest::probeDefect(const RelaxReport &fast, double strain_before) {
   reference_relaxer_->setAppliedForce(applied_force_N_);
   reference_relaxer_->setReferenceHeight(result_.initial_height_m);
   const RelaxReport reference = reference_relaxer_->settleAll();
+  platen_force_N_ = reference.platen_force_N;
   const std::vector<CrackEvaluation> after = evaluate();
   DefectRow row;
   row.event = int(result_.failures.size());
@@ -229,28 +273,9 @@ void OedometerTest::probeDefect(const RelaxReport &fast, double strain_before) {
   row.reference_steps = reference.steps;
   row.event_strain = strain_fast - strain_before;
   row.reference_strain = strain() - strain_fast;
-  // Top 1 % of the cracks by K_e in the relaxed state, matched by particle and bond.
-  std::map<std::pair<int, int>, double> ke_after;
-  for (const CrackEvaluation &c : after)
-    ke_after[{c.particle, c.bond}] = c.mts.equivalent_Pa_sqrt_m;
-  std::vector<const CrackEvaluation *> top;
-  for (const CrackEvaluation &c : before) top.push_back(&c);
-  std::sort(top.begin(), top.end(), [](const auto *a, const auto *b) {
-    return a->mts.equivalent_Pa_sqrt_m > b->mts.equivalent_Pa_sqrt_m;
-  });
-  top.resize(std::min(top.size(), std::max<std::size_t>(1, top.size() / 100)));
-  std::vector<double> change;
-  for (const CrackEvaluation *c : top) {
-    const auto it = ke_after.find({c->particle, c->bond});
-    const double ke = it == ke_after.end() ? 0.0 : it->second;
-    if (c->mts.equivalent_Pa_sqrt_m > 0.0)
-      change.push_back(std::abs(ke / c->mts.equivalent_Pa_sqrt_m - 1.0));
-  }
-  std::sort(change.begin(), change.end());
-  if (!change.empty()) {
-    row.top_ke_change_median = change[change.size() / 2];
-    row.top_ke_change_max = change.back();
-  }
+  const TopKeChange change = topKeChange(before, after);
+  row.top_ke_change_median = change.median;
+  row.top_ke_change_max = change.max;
   const double life_before = nextLife_s(before), life_after = nextLife_s(after);
   row.next_life_change_decades = std::isfinite(life_before) && std::isfinite(life_after)
                                      ? std::log10(life_after / life_before)
@@ -323,9 +348,8 @@ void OedometerTest::record(const char *kind, long steps, const std::vector<Crack
   std::vector<int> fragments_of(world_->particleCount(), 0);
   for (int id : world_->aliveFragments()) ++fragments_of[world_->fragments()[id].particle];
   for (int n : fragments_of) row.clusters_broken += n > 1 ? 1 : 0;
-  row.platen_stress_Pa = (boundaryContactForce_N(world_->contacts(), top_).y() -
-                          world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2) /
-                         def_.width_m;
+  row.platen_stress_Pa =
+      (platen_force_N_ - world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2) / def_.width_m;
   for (const ContactPoint &c : world_->contacts())
     row.max_overlap_m = std::max(row.max_overlap_m, -c.separation_m);
   for (const CrackEvaluation &c : cracks) {
@@ -390,13 +414,13 @@ long OedometerTest::prepare() {
   long steps = 0;
   if (def_.specimen_in.empty()) { // a saved specimen is deposited already
     world_->setBoundaryForce(top_, -(applied_force_N_ - kPreparationGravity * weight_N));
-    steps += settleEquilibrium();
+    steps += settleEquilibrium(*relaxer_);
   }
   world_->setGravity(Vec2(0.0, -def_.gravity_m_per_s2));
   world_->setTimeStep(world_->def().time_step_s, def_.damping_per_step / world_->def().time_step_s);
   world_->setBoundaryForce(top_, -(applied_force_N_ - weight_N));
   world_->setFragmentFriction(def_.friction);
-  steps += settleEquilibrium();
+  steps += settleEquilibrium(*relaxer_);
   result_.initial_height_m = gap_m();
   result_.preparation_porosity =
       1.0 - result_.solid_area_m2 / (def_.width_m * result_.initial_height_m);
@@ -412,7 +436,7 @@ long OedometerTest::loadTo(double stress_Pa) {
   const double weight_N = world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2;
   applied_force_N_ = stress_Pa * def_.width_m;
   world_->setBoundaryForce(top_, -(applied_force_N_ - weight_N));
-  return settleEquilibrium();
+  return settleEquilibrium(*loading_relaxer_);
 }
 
 OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn &progress) {
@@ -548,7 +572,31 @@ std::vector<BondLoadProbe> OedometerTest::probe(const std::vector<double> &stres
   return probes;
 }
 
+// Loaded to the creep stress, then stepped on: what the steps still change.
+std::vector<DriftRow> OedometerTest::drift(const std::vector<long> &step_counts) {
+  build();
+  prepare();
+  loadTo(def_.stress_Pa);
+  const std::vector<CrackEvaluation> loaded = evaluate();
+  const double loaded_gap = gap_m();
+  std::vector<DriftRow> rows;
+  long done = 0;
+  for (long count : step_counts) {
+    for (; done < count; ++done) world_->step();
+    const TopKeChange change = topKeChange(loaded, evaluate());
+    rows.push_back(
+        {count, change.median, change.max, (loaded_gap - gap_m()) / result_.initial_height_m});
+  }
+  return rows;
+}
+
 } // namespace
+
+std::vector<DriftRow> probeDrift(const OedometerDef &def, std::uint64_t seed,
+                                 const std::vector<long> &step_counts) {
+  OedometerTest test(def, seed);
+  return test.drift(step_counts);
+}
 
 std::vector<BondLoadProbe> probeBondLoads(const OedometerDef &def, std::uint64_t seed,
                                           const std::vector<double> &stresses_Pa,

@@ -172,4 +172,16 @@ std::vector<BondLoadProbe> probeBondLoads(const OedometerDef &def, std::uint64_t
                                           const std::vector<BondLoadModel> &models,
                                           bool cold_start);
 
+/// Bench: how the loaded state goes on changing under further dynamic steps
+/// (is an equilibrium that passed the criteria one, or does Box2D drift?).
+struct DriftRow {
+  long steps = 0;                    ///< steps after the loading equilibrium
+  double top_ke_change_median = 0.0; ///< top 1 % cracks of the loaded state, relative
+  double top_ke_change_max = 0.0;
+  double strain_change = 0.0; ///< platen strain since the loaded state
+};
+/// Prepares and loads to def.stress_Pa, then steps to each cumulative count.
+std::vector<DriftRow> probeDrift(const OedometerDef &def, std::uint64_t seed,
+                                 const std::vector<long> &step_counts);
+
 } // namespace rc

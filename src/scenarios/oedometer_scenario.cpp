@@ -99,8 +99,13 @@ std::vector<ParamSpec> oedometerParams() {
       numberParam("numerics.strain_tolerance", "",
                   "equilibrium: strain increment / accumulated strain", d.relax.strain_tolerance,
                   1e-9, 1.0),
-      numberParam("numerics.force_tolerance", "", "equilibrium: platen force imbalance / applied",
+      numberParam("numerics.force_tolerance", "",
+                  "equilibrium: platen force imbalance / applied, averaged over a check interval",
                   d.relax.force_tolerance, 1e-9, 1.0),
+      numberParam("numerics.motion_tolerance", "",
+                  "equilibrium: largest motion of a load-bearing body over a check interval / "
+                  "smallest cell radius (0: not checked)",
+                  d.relax.motion_tolerance, 0.0, 1e3),
       integerParam("numerics.check_every", "steps between equilibrium checks", d.relax.check_every,
                    1, 1e6),
       integerParam("numerics.max_settle_steps", "step cap per equilibrium (warned)",
@@ -408,6 +413,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   parseRelaxProfile(p.text("numerics.profile"), relax.profile);
   relax.strain_tolerance = p.number("numerics.strain_tolerance");
   relax.force_tolerance = p.number("numerics.force_tolerance");
+  relax.motion_tolerance = p.number("numerics.motion_tolerance");
   relax.check_every = int(p.integer("numerics.check_every"));
   relax.max_settle_steps = int(p.integer("numerics.max_settle_steps"));
   relax.imbalance_tolerance = p.number("numerics.imbalance_tolerance");

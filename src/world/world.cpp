@@ -98,29 +98,68 @@ b2Body *World::createFragmentBody(int fragment_id, const Pose &pose) {
   body_def.userData.pointer = uintptr_t(fragment_id + 1);
   b2Body *body = world_->CreateBody(&body_def);
 
+  // Only cells on the fragment's surface get a fixture: an interior cell
+  // (all six lattice neighbours in the fragment) can touch nothing, yet Box2D
+  // would move its proxy and test its pairs every step. The body's mass comes
+  // from every cell (applyFragmentMass), so fixtures carry no density.
+  std::vector<char> in_fragment(geometry.cellCount(), 0);
+  for (int cell : fragment.cells) in_fragment[cell] = 1;
+  std::vector<int> neighbours_in_fragment(geometry.cellCount(), 0);
+  for (const BondGeometry &bond : geometry.bonds)
+    if (in_fragment[bond.cell_a] && in_fragment[bond.cell_b]) {
+      ++neighbours_in_fragment[bond.cell_a];
+      ++neighbours_in_fragment[bond.cell_b];
+    }
+  constexpr int kLatticeNeighbours = 6;
   b2FixtureDef fixture_def;
-  fixture_def.density = float(s.toBox2dDensity(def_.density_kg_per_m3));
+  fixture_def.density = 0.0f;
   fixture_def.friction = float(def_.friction);
   fixture_def.restitution = 0.0f;
   for (int cell : fragment.cells) {
+    if (neighbours_in_fragment[cell] >= kLatticeNeighbours) continue;
     fixture_def.userData.pointer = uintptr_t(cell + 1);
-    if (geometry.cell_shape == CellShape::disk) {
-      b2CircleShape circle;
-      circle.m_p = s.toBox2d(geometry.cell_centres_m[cell]);
-      circle.m_radius = float(s.toBox2dLength(geometry.cell_radius_m));
-      fixture_def.shape = &circle;
-      body->CreateFixture(&fixture_def);
-    } else {
-      b2Vec2 vertices[6];
-      const auto outline = geometry.hexagonOutline_m(cell);
-      for (int k = 0; k < 6; ++k) vertices[k] = s.toBox2d(outline[k]);
-      b2PolygonShape polygon;
-      polygon.Set(vertices, 6);
-      fixture_def.shape = &polygon;
-      body->CreateFixture(&fixture_def);
-    }
+    b2CircleShape circle;
+    b2PolygonShape polygon;
+    fixture_def.shape = cellShape(geometry, cell, circle, polygon);
+    body->CreateFixture(&fixture_def);
   }
+  applyFragmentMass(fragment_id, body);
   return body;
+}
+
+const b2Shape *World::cellShape(const ClusterGeometry &geometry, int cell, b2CircleShape &circle,
+                                b2PolygonShape &polygon) const {
+  const Scale &s = def_.scale;
+  if (geometry.cell_shape == CellShape::disk) {
+    circle.m_p = s.toBox2d(geometry.cell_centres_m[cell]);
+    circle.m_radius = float(s.toBox2dLength(geometry.cell_radius_m));
+    return &circle;
+  }
+  b2Vec2 vertices[6];
+  const auto outline = geometry.hexagonOutline_m(cell);
+  for (int k = 0; k < 6; ++k) vertices[k] = s.toBox2d(outline[k]);
+  polygon.Set(vertices, 6);
+  return &polygon;
+}
+
+void World::applyFragmentMass(int fragment_id, b2Body *body) const {
+  // Summed as b2Body::ResetMassData sums its fixture list (newest first), so
+  // the mass is what a fixture on every cell would give, to the last bit.
+  const Fragment &fragment = fragments_[fragment_id];
+  const ClusterGeometry &geometry = particles_[fragment.particle].geometry;
+  const float density = float(def_.scale.toBox2dDensity(def_.density_kg_per_m3));
+  b2MassData total{0.0f, b2Vec2(0.0f, 0.0f), 0.0f};
+  for (auto cell = fragment.cells.rbegin(); cell != fragment.cells.rend(); ++cell) {
+    b2CircleShape circle;
+    b2PolygonShape polygon;
+    b2MassData cell_mass;
+    cellShape(geometry, *cell, circle, polygon)->ComputeMass(&cell_mass, density);
+    total.mass += cell_mass.mass;
+    total.center += cell_mass.mass * cell_mass.center;
+    total.I += cell_mass.I;
+  }
+  total.center *= 1.0f / total.mass;
+  body->SetMassData(&total);
 }
 
 int World::addParticle(Particle particle, const Pose &pose) {
@@ -308,8 +347,12 @@ void World::hold(const std::vector<char> &held_fragment, const std::vector<char>
     changed = true;
   };
   for (int i = 0; i < int(fragments_.size()); ++i)
-    if (fragments_[i].alive)
+    if (fragments_[i].alive) {
+      const bool was_held = isHeld(i);
       setType(fragments_[i].body, i < int(held_fragment.size()) && held_fragment[i]);
+      // SetType recomputes the mass from the fixtures, which carry none.
+      if (was_held && !isHeld(i)) applyFragmentMass(i, fragments_[i].body);
+    }
   for (int i = 0; i < int(boundaries_.size()); ++i)
     if (boundaryIsForceControlled(i))
       setType(boundaries_[i], i < int(held_boundary.size()) && held_boundary[i]);

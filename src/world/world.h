@@ -16,6 +16,9 @@
 class b2World;
 class b2Body;
 class b2Fixture;
+class b2Shape;
+class b2CircleShape;
+class b2PolygonShape;
 
 namespace rc {
 
@@ -138,6 +141,11 @@ public:
 
 private:
   b2Body *createFragmentBody(int fragment, const Pose &pose);
+  /// The Box2D shape of one cell, built in the caller's storage.
+  const b2Shape *cellShape(const ClusterGeometry &geometry, int cell, b2CircleShape &circle,
+                           b2PolygonShape &polygon) const;
+  /// Mass, centre and inertia of every cell of the fragment (not only those with fixtures).
+  void applyFragmentMass(int fragment, b2Body *body) const;
   void collideNow();
   void readContactList();
   class ContactRecorder;
