@@ -56,6 +56,11 @@ add_library(rockcreep_engine STATIC
   src/analysis/compare.cpp
   src/analysis/reference.cpp
   src/analysis/comparison.cpp
+  src/analysis/creep_laws.cpp
+  src/sweep/sweep_file.cpp
+  src/sweep/sweep_runner.cpp
+  src/sweep/sweep_collect.cpp
+  src/sweep/sweep_command.cpp
 )
 add_library(rockcreep::engine ALIAS rockcreep_engine)
 target_include_directories(rockcreep_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -92,6 +97,8 @@ if(ROCKCREEP_BUILD_TESTS)
     tests/psd_test.cpp
     tests/welded_cluster_test.cpp
     tests/relaxation_test.cpp
+    tests/creep_laws_test.cpp
+    tests/sweep_test.cpp
   )
   target_link_libraries(rockcreep_tests PRIVATE rockcreep::engine GTest::gtest_main)
   target_compile_definitions(rockcreep_tests PRIVATE
@@ -103,6 +110,10 @@ if(ROCKCREEP_BUILD_TESTS)
   add_test(NAME plot_figures COMMAND ${ROCKCREEP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/plot_test.py)
   add_test(NAME vtk_readback COMMAND ${ROCKCREEP_PYTHON}
            ${CMAKE_CURRENT_SOURCE_DIR}/tests/vtk_readback_test.py $<TARGET_FILE:rockcreep>)
+  # A sweep as a job array on a one-node Slurm cluster on localhost (root, slurm-wlm, munge).
+  add_test(NAME slurm_array COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm_array_test.sh
+           $<TARGET_FILE:rockcreep> ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(slurm_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
 if(ROCKCREEP_BUILD_BENCH)

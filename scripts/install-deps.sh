@@ -14,10 +14,24 @@ packages=(
   nlohmann-json3-dev # manifests
   libgtest-dev googletest
   python3-matplotlib # figures
+  slurm-wlm munge    # the Slurm job-array test (tests/slurm_array_test.sh) on a one-node cluster
 )
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${packages[@]}"
+# Installing slurm-wlm and munge must not start their services (the test
+# starts its own daemons): without a policy of the machine's, deny starts
+# for the time of the install.
+policy=/usr/sbin/policy-rc.d
+own_policy=""
+if [ ! -e "$policy" ]; then
+  printf '#!/bin/sh\nexit 101\n' | $SUDO tee "$policy" >/dev/null
+  $SUDO chmod 755 "$policy"
+  own_policy=1
+fi
+status=0
+$SUDO apt-get install -y -qq --no-install-recommends "${packages[@]}" || status=$?
+if [ -n "$own_policy" ]; then $SUDO rm -f "$policy"; fi
+exit "$status"

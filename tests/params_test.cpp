@@ -1,5 +1,6 @@
 #include "scenarios/params.h"
 #include "scenarios/registry.h"
+#include "sweep/sweep_file.h"
 
 #include <gtest/gtest.h>
 
@@ -101,7 +102,10 @@ TEST(Params, ShippedScenariosResolve) {
   for (const auto &entry :
        std::filesystem::directory_iterator(std::string(ROCKCREEP_SOURCE_DIR) + "/scenarios")) {
     if (entry.path().extension() != ".toml") continue;
-    EXPECT_NO_THROW(resolveScenario(entry.path().string(), {}, "/tmp/unused")) << entry.path();
+    if (isSweepFile(entry.path().string())) // a sweep: its base and every case resolve
+      EXPECT_NO_THROW(readSweepFile(entry.path().string())) << entry.path();
+    else
+      EXPECT_NO_THROW(resolveScenario(entry.path().string(), {}, "/tmp/unused")) << entry.path();
   }
 }
 

@@ -472,13 +472,6 @@ void crushRows(const std::string &run, const fs::path &dir, const nlohmann::json
   }
 }
 
-std::string csvCell(const std::string &text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
 std::string numberText(const std::optional<double> &value) {
   return value ? fmt::format("{:.6g}", *value) : "-";
 }

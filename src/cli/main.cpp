@@ -3,6 +3,9 @@
 #include "analysis/reference.h"
 #include "cli/plot_script.h"
 #include "scenarios/registry.h"
+#include "sweep/sweep_collect.h"
+#include "sweep/sweep_command.h"
+#include "sweep/sweep_file.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -39,7 +42,7 @@ void listScenarios() {
     try {
       kind = rc::readScenarioKind(file);
     } catch (const rc::ScenarioError &error) {
-      kind = "(unreadable)";
+      kind = rc::isSweepFile(file) ? "sweep (rockcreep sweep FILE)" : "(unreadable)";
     }
     fmt::print("  {:<48} {}\n", file, kind);
   }
@@ -145,6 +148,22 @@ int main(int argc, char **argv) {
   plot->add_option("paths", plot_paths, "run, set or comparison directories")->required();
   plot->add_option("--out", plot_out, "figure directory");
 
+  CLI::App *sweep = app.add_subcommand(
+      "sweep", "run the cases of a sweep file (parameters x seeds), list or collect them");
+  rc::SweepCommand sweep_command;
+  int sweep_case = -1;
+  sweep->add_option("file", sweep_command.file, "sweep TOML file")->required();
+  sweep->add_option("--out", sweep_command.out_dir, "sweep directory: one run directory per case");
+  sweep->add_option("--jobs", sweep_command.jobs, "cases run at a time")
+      ->check(CLI::Range(1, 1024));
+  sweep->add_flag("--list", sweep_command.list, "print the cases with their indices");
+  sweep->add_option("--case", sweep_case, "run only this case (default: SLURM_ARRAY_TASK_ID)")
+      ->check(CLI::NonNegativeNumber);
+  sweep->add_flag("--collect", sweep_command.collect,
+                  "gather the cases into sweep_cases.csv, sweep_groups.csv, sweep_fits.csv, "
+                  "sweep_collect.json");
+  sweep->add_flag("--quiet", sweep_command.quiet, "no progress line");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &error) {
@@ -159,7 +178,12 @@ int main(int argc, char **argv) {
   try {
     if (app.got_subcommand("compare"))
       return compareCommand(compare_runs, compare_reference, compare_out, !compare_no_figure);
+    if (app.got_subcommand("sweep")) {
+      if (sweep_case >= 0) sweep_command.only_case = sweep_case;
+      return rc::sweepCommand(sweep_command);
+    }
     if (app.got_subcommand("analyze")) {
+      if (rc::isSweepDirectory(run_dir)) return rc::collectCommand(run_dir);
       rc::analyzeRun(run_dir, analysis_options);
       std::fprintf(stderr, "rockcreep: analysis updated in %s\n", run_dir.c_str());
       return 0;

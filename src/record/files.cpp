@@ -47,6 +47,13 @@ CsvTable &CsvTable::add(const std::string &value) {
   return *this;
 }
 
+std::string csvCell(const std::string &text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
 std::string CsvTable::str() const {
   auto joinLine = [](const std::vector<std::string> &cells) {
     std::string line;

@@ -13,6 +13,10 @@ namespace rc {
 void writeFileAtomic(const std::string &path, const std::string &content);
 void writeJson(const std::string &path, const nlohmann::json &value);
 
+/// A text cell for a CSV file: as is, or quoted ("" for a quote) if it holds
+/// a comma, a quote or a newline.
+std::string csvCell(const std::string &text);
+
 /// A CSV table with unit-suffixed headers (e.g. "force_N_per_m").
 class CsvTable {
 public:

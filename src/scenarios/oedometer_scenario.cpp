@@ -38,6 +38,11 @@ std::vector<ParamSpec> oedometerParams() {
       numberParam("sample.width_m", "m", "specimen width", d.width_m, 1e-3, 100.0),
       numberParam("sample.height_m", "m", "specimen height at the target porosity", d.height_m,
                   1e-3, 100.0),
+      numberParam("sample.scale", "",
+                  "scale of the specimen and of every particle: multiplies sample.width_m, "
+                  "sample.height_m and the grading's sizes (crack.A and crack.s are ratios, so "
+                  "crack lengths scale with the particles; the paper's Sect. 6)",
+                  1.0, 1e-3, 1e3),
       choiceParam("sample.grading_csv",
                   "grading (size_m, percent_passing), relative to the scenario file",
                   "../data/grading_5_40mm.csv", {}),
@@ -371,9 +376,11 @@ void runOedometerScenario(const RunContext &context) {
 
 OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   OedometerDef d = tableOneDefaults();
-  d.width_m = p.number("sample.width_m");
-  d.height_m = p.number("sample.height_m");
+  const double scale = p.number("sample.scale");
+  d.width_m = scale * p.number("sample.width_m");
+  d.height_m = scale * p.number("sample.height_m");
   d.grading = readGradingCsv(resolveScenarioPath(scenario_file, p.text("sample.grading_csv")));
+  for (double &size : d.grading.size_m) size *= scale;
   if (!p.text("sample.specimen_in").empty())
     d.specimen_in = resolveScenarioPath(scenario_file, p.text("sample.specimen_in"));
   d.shapes = splitList(p.text("sample.shapes"));
@@ -478,9 +485,11 @@ void analyzeOedometer(const std::string &run_dir, const nlohmann::json &manifest
   // d_max of the specified grading, for runs from before it was recorded.
   if (!summary.contains("grading_max_size_m")) {
     try {
-      summary["grading_max_size_m"] = gradingMaxSize_m(readGradingCsv(
-          resolveScenarioPath(manifest.value("scenario_file", ""),
-                              manifest.value("/parameters/sample.grading_csv"_json_pointer, ""))));
+      summary["grading_max_size_m"] =
+          manifest.value("/parameters/sample.scale"_json_pointer, 1.0) *
+          gradingMaxSize_m(readGradingCsv(resolveScenarioPath(
+              manifest.value("scenario_file", ""),
+              manifest.value("/parameters/sample.grading_csv"_json_pointer, ""))));
     } catch (const ScenarioError &) {
       // the grading file has moved: no d_max (compare then skips Eq. 16)
     }
