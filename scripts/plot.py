@@ -16,6 +16,8 @@ Figures:
   oedometer_creep        creep_strain, grading
   single_particle_crush  force_displacement, weibull, size_effect (series)
   set                    lambda_t_stress
+  sweep (collected)      lambda_t_sweep (seed means +- sd, weighted Eq. 15
+                         fits per series) and lambda_t_stress
   comparison             comparison
 
 The files written are printed one per line. Bad input (missing directory or
@@ -877,6 +879,55 @@ def figure_lambda_t_stress(run_dirs, out_dir):
     return save(fig, out_dir, "lambda_t_stress")
 
 
+def figure_sweep_lambda_t(sweep_dir, out_dir):
+    """A collected sweep (sweep_collect.json): lambda_t against stress per
+    series, the group means with their seed spread (sd error bars), the seeds
+    as small points, and the weighted Eq. 15 fit of each series."""
+    path = sweep_dir / "sweep_collect.json"
+    document = read_json(path)
+    groups = {group["group"]: group for group in document.get("groups", [])}
+    fits = document.get("stress_law_fits", [])
+    if not fits:
+        note(f"{path}: no Eq. 15 fits (test.stress_Pa not varied?): "
+             f"lambda_t_sweep figure skipped")
+        return []
+    stress_of_group = {g: number(groups[g].get("stress_Pa")) for g in groups}
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    low, high = math.inf, 0.0
+    for i, fit in enumerate(fits):
+        color = colors[i % len(colors)]
+        sigma, mean, sd = [], [], []
+        for g in fit["groups"]:
+            stats = groups[g]["figures"]["lambda_t"]
+            sigma.append(stress_of_group[g] / 1e6)
+            mean.append(stats["mean"])
+            sd.append(stats["sd"] or 0.0)
+        seeds = [(stress_of_group[case["group"]] / 1e6,
+                  case["figures"]["lambda_t"])
+                 for case in document.get("cases", [])
+                 if case["group"] in fit["groups"]
+                 and number(case["figures"].get("lambda_t"))]
+        if seeds:
+            ax.plot(*zip(*seeds), ".", color=color, alpha=0.35, ms=4)
+        ax.errorbar(sigma, mean, yerr=sd, fmt="o", color=color, capsize=3)
+        low, high = min(low, min(sigma)), max(high, max(sigma))
+        draw_power_fit(ax, fit, (min(sigma) * 0.9, max(sigma) * 1.1),
+                       fit_label(fit["series"], fit["a"], fit["b"],
+                                 fit.get("r_squared")), color=color)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    plain_log_ticks(ax.xaxis)
+    ax.set_xlabel("vertical stress σ (MPa)")
+    ax.set_ylabel(r"$\lambda_t$ (strain per ln t, dimensionless)")
+    ax.set_title("Long-term compressibility index: seed means ± sd, "
+                 "weighted Eq. 15 fits", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    return save(fig, out_dir, "lambda_t_sweep")
+
+
 def set_runs(set_dir):
     """Oedometer run directories directly under set_dir."""
     runs = []
@@ -1144,12 +1195,21 @@ def plot_paths(paths, out):
         return plot_crushing(path, manifest, out_dir)
     if (path / "comparison.json").is_file():
         return plot_comparison(path, out_dir or path)
+    written = []
+    if (path / "sweep.json").is_file():  # a sweep directory
+        if (path / "sweep_collect.json").is_file():
+            written += figure_sweep_lambda_t(path, out_dir or path / "figures")
+        else:
+            note(f"{path}: not collected (rockcreep sweep FILE --out {path} "
+                 f"--collect): no seed-spread figure")
     runs = set_runs(path)
+    if written and not runs:
+        return written
     if not runs:
         raise PlotError(f"{path / 'manifest.json'}: not found, and {path} "
                         f"has no comparison.json and no oedometer run "
                         f"subdirectories")
-    return figure_lambda_t_stress(runs, out_dir or path / "figures")
+    return written + figure_lambda_t_stress(runs, out_dir or path / "figures")
 
 
 def main(argv=None):

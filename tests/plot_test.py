@@ -201,6 +201,26 @@ class Figures(unittest.TestCase):
         # A non-oedometer subdirectory, which the set must leave out.
         (root / "set" / "notes").mkdir()
 
+        # A collected sweep: two seeds at each of three stresses.
+        cases, groups = [], []
+        for g, (stress, lam) in enumerate(((0.54e6, 1e-4), (1.14e6, 4e-4),
+                                           (1.94e6, 1e-3))):
+            for seed, factor in ((1, 0.8), (2, 1.2)):
+                name = f"stress-{g}_seed-{seed}"
+                make_oedometer_run(root / "sweep" / name, stress,
+                                   lam * factor, root)
+                cases.append({"index": len(cases), "group": g, "name": name,
+                              "seed": seed, "status": "complete",
+                              "figures": {"lambda_t": lam * factor}})
+            groups.append({"group": g, "stress_Pa": stress, "figures": {
+                "lambda_t": {"count": 2, "mean": lam,
+                             "sd": 0.2 * lam * math.sqrt(2)}}})
+        write_json(root / "sweep" / "sweep.json", {"cases": []})
+        write_json(root / "sweep" / "sweep_collect.json", {
+            "cases": cases, "groups": groups,
+            "stress_law_fits": [{"series": "all", "groups": [0, 1, 2],
+                                 "a": 3e-4, "b": 1.8, "r_squared": 0.99}]})
+
         comparison = root / "comparison"
         comparison.mkdir()
         (comparison / "reference.toml").write_text(REFERENCE_TOML)
@@ -276,6 +296,11 @@ class Figures(unittest.TestCase):
         result = self.run_plot("set")
         self.check_figures(result, self.root / "set" / "figures",
                            ["lambda_t_stress"])
+
+    def test_sweep_directory(self):
+        result = self.run_plot("sweep")
+        self.check_figures(result, self.root / "sweep" / "figures",
+                           ["lambda_t_sweep", "lambda_t_stress"])
 
     def test_several_runs(self):
         runs = [self.root / "set" / name for name in ("0.54", "1.94")]

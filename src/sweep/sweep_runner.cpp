@@ -214,10 +214,15 @@ SweepRunResult runSweep(const SweepSpec &spec, const SweepRunOptions &options) {
     const int done = result.skipped + result.complete;
     const int left = total - done - int(result.failed.size());
     std::string estimate = "estimate -";
-    if (finished > 0 && left > 0)
-      estimate = fmt::format("estimate {} left",
-                             duration(finished_seconds / finished * left / std::min(jobs, left)));
-    else if (left == 0)
+    if (finished > 0 && left > 0) {
+      // The mean case time for what is left, less what the running ones have done.
+      const double mean = finished_seconds / finished;
+      double work = mean * left;
+      for (const Running &run : running)
+        work -= std::min(mean, std::chrono::duration<double>(clock::now() - run.start).count());
+      estimate =
+          fmt::format("estimate {} left", duration(std::max(0.0, work) / std::min(jobs, left)));
+    } else if (left == 0)
       estimate = "estimate 0s left";
     const std::string counts = fmt::format("sweep: {}/{} done, {} running, {} failed", done, total,
                                            running.size(), result.failed.size());
