@@ -48,7 +48,7 @@ pids+=($!)
 for _ in $(seq 50); do [ -S "$tmp/munge/munge.socket" ] && break; sleep 0.1; done
 [ -S "$tmp/munge/munge.socket" ] || { echo "munged did not start"; exit 1; }
 
-# Slurm: one node (this machine, 2 CPUs), no cgroups, no accounting, ports of its own.
+# Slurm: one node (this machine, its CPUs), no cgroups, no accounting, ports of its own.
 mkdir -p "$tmp/state" "$tmp/spool"
 cat >"$tmp/slurm.conf" <<EOF
 ClusterName=rockcreeptest
@@ -74,7 +74,7 @@ SlurmctldPidFile=$tmp/slurmctld.pid
 SlurmdPidFile=$tmp/slurmd.pid
 SlurmctldLogFile=$tmp/slurmctld.log
 SlurmdLogFile=$tmp/slurmd.log
-NodeName=localhost CPUs=2 State=UNKNOWN
+NodeName=localhost CPUs=$(nproc) State=UNKNOWN
 PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF=$tmp/slurm.conf

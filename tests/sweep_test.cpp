@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -148,6 +149,33 @@ TEST(SweepFile, ErrorsNameFileLineAndKey) {
     EXPECT_NE(std::string(error.what()).find(":1: key 'scenario'"), std::string::npos)
         << error.what();
   }
+}
+
+int runCli(const std::string &arguments, const fs::path &output) {
+  const std::string command =
+      std::string(ROCKCREEP_CLI) + " " + arguments + " >" + output.string() + " 2>&1";
+  return WEXITSTATUS(std::system(command.c_str()));
+}
+
+TEST(SweepCli, ListAndExitStatusOfABadFile) {
+  const fs::path base = fs::temp_directory_path() / "rockcreep_sweep_cli";
+  fs::remove_all(base);
+  write(base / "good.toml", "scenario = \"" + scenario("oedometer_small.toml") +
+                                "\"\nseeds = 2\n[vary]\ntest.stress_Pa = [0.54e6, 1.14e6]\n");
+  ASSERT_EQ(runCli("sweep " + (base / "good.toml").string() + " --list", base / "list.txt"), 0);
+  const std::string list = slurp(base / "list.txt");
+  EXPECT_EQ(std::count(list.begin(), list.end(), '\n'), 4);
+  EXPECT_NE(
+      list.find("    3    1 stress_Pa-1140000_seed-2 --set test.stress_Pa=1140000.0 --seed 2"),
+      std::string::npos)
+      << list;
+  write(base / "bad.toml", "scenario = \"" + scenario("oedometer_small.toml") +
+                               "\"\n[vary]\ntest.stress_Pa = [0.54e6, \"high\"]\n");
+  EXPECT_EQ(runCli("sweep " + (base / "bad.toml").string() + " --list", base / "bad.txt"), 2);
+  EXPECT_NE(slurp(base / "bad.txt").find("bad.toml:3: "), std::string::npos)
+      << slurp(base / "bad.txt");
+  EXPECT_EQ(runCli("sweep " + (base / "good.toml").string(), base / "no_out.txt"), 2);
+  EXPECT_EQ(runCli("analyze " + base.string(), base / "not_a_run.txt"), 2);
 }
 
 TEST(SweepFile, SlurmTaskIdIsTheDefaultCase) {
@@ -351,6 +379,13 @@ TEST(SweepCollect, TablesPerCaseAndGroupAndTheFitsOnTheMeans) {
   EXPECT_TRUE(json["size_law_fit"].is_object());
   EXPECT_TRUE(rc::isSweepDirectory(out.string()));
   EXPECT_FALSE(rc::isSweepDirectory(base.string()));
+
+  // `rockcreep analyze` on the sweep directory collects it.
+  fs::remove(out / "sweep_groups.csv");
+  EXPECT_EQ(runCli("analyze " + out.string(), base / "analyze.txt"), 0)
+      << slurp(base / "analyze.txt");
+  EXPECT_TRUE(fs::exists(out / "sweep_groups.csv"));
+  EXPECT_NE(slurp(base / "analyze.txt").find("Eq. 16"), std::string::npos);
 }
 
 } // namespace
