@@ -2,7 +2,9 @@
 // errors with file, line and key, running with resume (complete cases
 // skipped, incomplete ones redone, failures reported without stopping the
 // others), --case and SLURM_ARRAY_TASK_ID, and the collected tables.
+#include "analysis/comparison.h"
 #include "analysis/creep_laws.h"
+#include "analysis/reference.h"
 #include "record/csv_read.h"
 #include "sweep/sweep_collect.h"
 #include "sweep/sweep_file.h"
@@ -379,6 +381,20 @@ TEST(SweepCollect, TablesPerCaseAndGroupAndTheFitsOnTheMeans) {
   EXPECT_TRUE(json["size_law_fit"].is_object());
   EXPECT_TRUE(rc::isSweepDirectory(out.string()));
   EXPECT_FALSE(rc::isSweepDirectory(base.string()));
+
+  // `rockcreep compare` of the sweep: one weighted fit per series (scale), not one over all runs.
+  const rc::Reference reference =
+      rc::parseReference("format = \"rockcreep-reference\"\nversion = 1\nsource = \"t\"\n"
+                         "[[lambda_t_fit]]\nlabel = \"law\"\na = 3e-4\nb = 1.6\n",
+                         (base / "reference.toml").string());
+  const rc::Comparison comparison = rc::compareWithReference(out.string(), reference);
+  std::vector<const rc::ComparisonRow *> b_rows;
+  for (const rc::ComparisonRow &row : comparison.rows)
+    if (row.quantity == "lambda_t_fit_b") b_rows.push_back(&row);
+  ASSERT_EQ(b_rows.size(), 2u);
+  EXPECT_NEAR(*b_rows[0]->ours, 2.4, 1e-9);
+  EXPECT_NEAR(*b_rows[1]->ours, collection.fits[1].fit.b, 1e-12);
+  EXPECT_NE(b_rows[1]->note.find("series sample.scale=2"), std::string::npos) << b_rows[1]->note;
 
   // `rockcreep analyze` on the sweep directory collects it.
   fs::remove(out / "sweep_groups.csv");

@@ -284,6 +284,52 @@ LambdaPoint oedometerRows(const std::string &run, const fs::path &dir,
   return point;
 }
 
+// What an Eq. 15 fit of ours is held against: every reference fit, and every
+// [[lambda_t]] table of >= 2 stresses, fitted the same way.
+struct FitTarget {
+  double a, b;
+  std::string note;
+};
+
+std::vector<FitTarget> fitTargets(const Reference &ref) {
+  std::vector<FitTarget> targets;
+  for (const ReferenceLambdaTFit &fit : ref.lambda_t_fits)
+    targets.push_back({fit.a, fit.b,
+                       fmt::format("reference fit '{}'{}", fit.label,
+                                   fit.r2 ? fmt::format(" (R^2 = {:.5g})", *fit.r2) : "")});
+  for (const ReferenceLambdaT &table : ref.lambda_t) {
+    try {
+      const PowerLawFit fit = fitPowerLaw(table.stress_Pa, table.lambda_t);
+      targets.push_back({fit.a, fit.b,
+                         fmt::format("reference [[lambda_t]] '{}' fitted ({} points, R^2 = {:.4g})",
+                                     table.label, fit.count, fit.r_squared)});
+    } catch (const std::invalid_argument &) {
+      // fewer than 2 stresses: no fit to compare with
+    }
+  }
+  return targets;
+}
+
+// lambda_t_fit_a and lambda_t_fit_b rows of one fit of ours against each target.
+void fitRows(const std::string &set, const std::optional<PowerLawFit> &ours,
+             const std::string &ours_note, const std::vector<FitTarget> &targets,
+             std::vector<ComparisonRow> &rows) {
+  const std::optional<double> a = ours ? std::optional<double>(ours->a) : std::nullopt;
+  const std::optional<double> b = ours ? std::optional<double>(ours->b) : std::nullopt;
+  const std::string a_unit = "1 (lambda_t at 1 MPa)", b_unit = "1 (exponent of sigma / 1 MPa)";
+  if (targets.empty()) {
+    const std::string note = ours_note + "; the reference has no lambda_t fit";
+    rows.push_back(valueRow("lambda_t_fit_a", set, a, {}, a_unit, note));
+    rows.push_back(valueRow("lambda_t_fit_b", set, b, {}, b_unit, note));
+    return;
+  }
+  for (const FitTarget &t : targets) {
+    const std::string note = ours_note + "; " + t.note + "; lambda_t = a (sigma / 1 MPa)^b";
+    rows.push_back(valueRow("lambda_t_fit_a", set, a, t.a, a_unit, note));
+    rows.push_back(valueRow("lambda_t_fit_b", set, b, t.b, b_unit, note));
+  }
+}
+
 // Our power-law fit over the stresses of a set against every reference fit
 // (and every [[lambda_t]] table of >= 2 stresses, fitted the same way).
 void setRows(const std::string &set, const std::vector<LambdaPoint> &points, const Reference &ref,
@@ -314,39 +360,33 @@ void setRows(const std::string &set, const std::vector<LambdaPoint> &points, con
                             stress.size(), points.size());
   }
 
-  struct Target {
-    double a, b;
-    std::string note;
-  };
-  std::vector<Target> targets;
-  for (const ReferenceLambdaTFit &fit : ref.lambda_t_fits)
-    targets.push_back({fit.a, fit.b,
-                       fmt::format("reference fit '{}'{}", fit.label,
-                                   fit.r2 ? fmt::format(" (R^2 = {:.5g})", *fit.r2) : "")});
-  for (const ReferenceLambdaT &table : ref.lambda_t) {
-    try {
-      const PowerLawFit fit = fitPowerLaw(table.stress_Pa, table.lambda_t);
-      targets.push_back({fit.a, fit.b,
-                         fmt::format("reference [[lambda_t]] '{}' fitted ({} points, R^2 = {:.4g})",
-                                     table.label, fit.count, fit.r_squared)});
-    } catch (const std::invalid_argument &) {
-      // fewer than 2 stresses: no fit to compare with
-    }
+  fitRows(set, ours, ours_note, fitTargets(ref), rows);
+}
+
+// A collected sweep (sweep_collect.json, written by `rockcreep sweep --collect`):
+// the weighted Eq. 15 fit of each series (e.g. each scale) on its seed means
+// against every reference fit and the size laws at the series' d_max.
+// Returns the number of series (0 when the directory is not a collected sweep).
+std::size_t sweepRows(const std::string &set, const fs::path &dir, const Reference &given_ref,
+                      std::vector<ComparisonRow> &rows) {
+  const fs::path path = dir / "sweep_collect.json";
+  if (!fs::exists(path)) return 0;
+  const nlohmann::json collected = readJsonFile(path.string());
+  if (!collected.contains("stress_law_fits")) return 0;
+  for (const nlohmann::json &series : collected["stress_law_fits"]) {
+    PowerLawFit ours;
+    ours.a = series.value("a", 0.0);
+    ours.b = series.value("b", 0.0);
+    ours.r_squared = series.value("r_squared", 0.0);
+    const std::optional<double> d_max_m = jsonNumber(series, "d_max_m");
+    const std::string note = fmt::format(
+        "ours: series {}, fit on the seed means, weighted by their spread: a in [{:.4g}, {:.4g}], "
+        "b in [{:.4g}, {:.4g}] (95 %), R^2 = {:.4g}",
+        series.value("series", ""), series.value("a_low", 0.0), series.value("a_high", 0.0),
+        series.value("b_low", 0.0), series.value("b_high", 0.0), ours.r_squared);
+    fitRows(set, ours, note, fitTargets(withSizeLaws(given_ref, d_max_m)), rows);
   }
-  const std::optional<double> a = ours ? std::optional<double>(ours->a) : std::nullopt;
-  const std::optional<double> b = ours ? std::optional<double>(ours->b) : std::nullopt;
-  const std::string a_unit = "1 (lambda_t at 1 MPa)", b_unit = "1 (exponent of sigma / 1 MPa)";
-  if (targets.empty()) {
-    const std::string note = ours_note + "; the reference has no lambda_t fit";
-    rows.push_back(valueRow("lambda_t_fit_a", set, a, {}, a_unit, note));
-    rows.push_back(valueRow("lambda_t_fit_b", set, b, {}, b_unit, note));
-    return;
-  }
-  for (const Target &t : targets) {
-    const std::string note = ours_note + "; " + t.note + "; lambda_t = a (sigma / 1 MPa)^b";
-    rows.push_back(valueRow("lambda_t_fit_a", set, a, t.a, a_unit, note));
-    rows.push_back(valueRow("lambda_t_fit_b", set, b, t.b, b_unit, note));
-  }
+  return collected["stress_law_fits"].size();
 }
 
 // ---------------------------------------------------------------- crushing
@@ -593,7 +633,10 @@ Comparison compareWithReference(const std::string &run_or_set, const Reference &
       std::all_of(lambda_points.begin(), lambda_points.end(),
                   [&](const LambdaPoint &p) { return p.d_max_m == lambda_points.front().d_max_m; }))
     d_max_m = lambda_points.front().d_max_m;
-  setRows(absolutePath(run_or_set), lambda_points, withSizeLaws(reference, d_max_m), out.rows);
+  // A collected sweep of several series (e.g. scales): one fit per series
+  // instead of one over all its runs.
+  if (sweepRows(absolutePath(run_or_set), run_or_set, reference, out.rows) < 2)
+    setRows(absolutePath(run_or_set), lambda_points, withSizeLaws(reference, d_max_m), out.rows);
   return out;
 }
 

@@ -10,7 +10,10 @@
 // lambda_t_ratio against a [[lambda_t]] point at the run's stress, else
 // against every [[lambda_t_fit]]. Per set with >= 2 oedometer stresses:
 // lambda_t_fit_a, lambda_t_fit_b of our power-law fit against every reference
-// fit. Per crushing run (and diameter of a size series): weibull_m and
+// fit; a collected sweep directory (sweep_collect.json) of two or more series
+// (e.g. scales) has instead per series its weighted fit on the seed means
+// against every reference fit and size law at the series' d_max, the
+// intervals in the note. Per crushing run (and diameter of a size series): weibull_m and
 // weibull_sigma0 against the [[crushing]] entry of that diameter (and A, s).
 #pragma once
 
