@@ -305,6 +305,8 @@ void fakeRun(const fs::path &dir, double stress_Pa, double d_max_m, std::uint64_
                             {"end_time_s", 1e10},
                             {"grading_max_size_m", d_max_m}};
   write(dir / "summary.json", summary.dump());
+  write(dir / "creep.csv", "time_s,axial_strain,fragments,kind\n0,0.001,90,loading\n1e10,0.002," +
+                               std::to_string(100 + seed) + ",end\n");
 }
 
 TEST(SweepCollect, TablesPerCaseAndGroupAndTheFitsOnTheMeans) {
@@ -345,7 +347,13 @@ TEST(SweepCollect, TablesPerCaseAndGroupAndTheFitsOnTheMeans) {
   EXPECT_NEAR(g0.figures[0].mean / mean, 1.0, 1e-12);
   EXPECT_NEAR(g0.figures[0].sd / sd, 1.0, 1e-12);
   EXPECT_NEAR(g0.figures[0].se / (sd / std::sqrt(3.0)), 1.0, 1e-12);
-  EXPECT_NEAR(g0.figures[4].mean, 4.0, 1e-12); // failures: 2 + seed
+  auto figure = [](const std::string &name) {
+    const auto &names = rc::sweepFigureNames();
+    return std::size_t(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+  EXPECT_NEAR(g0.figures[figure("failures")].mean, 4.0, 1e-12);    // 2 + seed
+  EXPECT_NEAR(g0.figures[figure("fragments")].mean, 102.0, 1e-12); // creep.csv's last row
+  EXPECT_EQ(g0.figures[figure("weibull_m")].count, 0);
   EXPECT_EQ(collection.groups[5].figures[0].count, 2);
 
   // One Eq. 15 fit per scale; the same seed factors at every stress: b exact.

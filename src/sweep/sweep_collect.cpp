@@ -1,5 +1,6 @@
 #include "sweep/sweep_collect.h"
 
+#include "record/csv_read.h"
 #include "record/files.h"
 #include "units/input_error.h"
 
@@ -17,8 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Where each figure comes from: file in the run directory and JSON pointer;
-// "failures" is the sum of critical and subcritical.
+// Where each figure comes from: file in the run directory and JSON pointer
+// (for creep.csv the column of its last row); "failures" is the sum of
+// critical and subcritical.
 struct FigureSource {
   const char *name, *file, *pointer;
 };
@@ -28,6 +30,7 @@ const std::vector<FigureSource> &figureSources() {
       {"creep_strain", "summary.json", "/creep_strain"},
       {"instantaneous_strain", "summary.json", "/instantaneous_strain"},
       {"clusters_broken", "summary.json", "/clusters_broken"},
+      {"fragments", "creep.csv", "fragments"}, // sub-clusters at the end: the last row
       {"failures", "summary.json", ""},
       {"hardin_Br", "summary.json", "/psd/breakage/hardin_Br"},
       {"end_time_s", "summary.json", "/end_time_s"},
@@ -53,6 +56,18 @@ std::optional<double> numberAt(const nlohmann::json &json, const std::string &po
   const nlohmann::json::json_pointer at(pointer);
   if (!json.contains(at) || !json.at(at).is_number()) return std::nullopt;
   return json.at(at).get<double>();
+}
+
+// A column of a CSV file's last row; none if the file, column or number is missing.
+std::optional<double> lastRowNumber(const fs::path &path, const std::string &column) {
+  if (!fs::exists(path)) return std::nullopt;
+  try {
+    const CsvData table = readCsv(path.string());
+    if (table.rows.empty()) return std::nullopt;
+    return table.number(table.rows.size() - 1, table.column(column));
+  } catch (const ScenarioError &) {
+    return std::nullopt;
+  }
 }
 
 // A TOML value as a table cell: numbers and strings plain, others as written.
@@ -214,7 +229,9 @@ SweepCollection collectSweep(const std::string &out_dir) {
       for (const FigureSource &source : sources) {
         if (!files.count(source.file)) files[source.file] = readJsonFile(dir / source.file);
         const nlohmann::json &json = files[source.file];
-        if (std::string(source.name) == "failures") {
+        if (std::string(source.file) == "creep.csv") {
+          one.figures.push_back(lastRowNumber(dir / source.file, source.pointer));
+        } else if (std::string(source.name) == "failures") {
           const auto critical = numberAt(json, "/failures/critical"),
                      subcritical = numberAt(json, "/failures/subcritical");
           one.figures.push_back(critical && subcritical ? std::optional(*critical + *subcritical)
