@@ -17,7 +17,10 @@ Figures:
   single_particle_crush  force_displacement, weibull, size_effect (series)
   set                    lambda_t_stress
   sweep (collected)      lambda_t_sweep (seed means +- sd, weighted Eq. 15
-                         fits per series) and lambda_t_stress
+                         fits per series), creep_sweep (every seed's creep
+                         curve per series near 1.14 MPa), fragments_sweep
+                         (sub-clusters against stress per series, mean +-
+                         sd) and lambda_t_stress
   comparison             comparison
 
 The files written are printed one per line. Bad input (missing directory or
@@ -928,6 +931,91 @@ def figure_sweep_lambda_t(sweep_dir, out_dir):
     return save(fig, out_dir, "lambda_t_sweep")
 
 
+def sweep_series(document):
+    """{series label: [groups]} of a collected sweep: the groups with the same
+    parameters but test.stress_Pa, in group order."""
+    series = {}
+    for group in document.get("groups", []):
+        label = " ".join(f"{key}={value}" for key, value in
+                         group.get("parameters", {}).items()
+                         if key != "test.stress_Pa") or "all"
+        series.setdefault(label, []).append(group)
+    return series
+
+
+def figure_sweep_series(sweep_dir, out_dir, target_MPa=1.14):
+    """A collected sweep, per series: the creep curves of every seed at the
+    stress nearest 1.14 MPa (the paper's Fig. 21 form) and the sub-clusters
+    (fragments at the end) against stress, seed mean +- sd (Fig. 22 form)."""
+    document = read_json(sweep_dir / "sweep_collect.json")
+    series = sweep_series(document)
+    cases = document.get("cases", [])
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    written = []
+
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    drawn = False
+    for i, (label, groups) in enumerate(series.items()):
+        stressed = [g for g in groups if number(g.get("stress_Pa"))]
+        if not stressed:
+            continue
+        group = min(stressed, key=lambda g: abs(math.log(
+            g["stress_Pa"] / 1e6 / target_MPa)))
+        first = True
+        for case in cases:
+            run_dir = sweep_dir / case["name"]
+            if (case["group"] != group["group"]
+                    or case.get("status") != "complete"
+                    or not (run_dir / "creep.csv").is_file()):
+                continue
+            text = (f"{label}, σ = {group['stress_Pa'] / 1e6:.3g} MPa"
+                    if first else "_")
+            drawn |= draw_creep(ax, read_creep(run_dir), None, label=text,
+                                color=colors[i % len(colors)], lines=False)
+            first = False
+    if drawn:
+        ax.set_xscale("log")
+        ax.set_xlabel("creep time t (s)")
+        ax.set_ylabel("creep strain (%)")
+        ax.set_title(f"Creep per series near {target_MPa:g} MPa, every seed",
+                     fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+        fig.tight_layout()
+        written += save(fig, out_dir, "creep_sweep")
+    else:
+        plt.close(fig)
+        note(f"{sweep_dir}: no creep curves: creep_sweep figure skipped")
+
+    fig, ax = plt.subplots(figsize=(7, 4.8))
+    drawn = False
+    for i, (label, groups) in enumerate(series.items()):
+        points = [(g["stress_Pa"] / 1e6, g["figures"]["fragments"])
+                  for g in groups if number(g.get("stress_Pa"))
+                  and (g.get("figures", {}).get("fragments") or {}).get("count")]
+        if not points:
+            continue
+        sigma = [p[0] for p in points]
+        ax.errorbar(sigma, [p[1]["mean"] for p in points],
+                    yerr=[p[1]["sd"] or 0.0 for p in points], fmt="o-",
+                    capsize=3, color=colors[i % len(colors)], label=label)
+        drawn = True
+    if drawn:
+        ax.set_xscale("log")
+        plain_log_ticks(ax.xaxis)
+        ax.set_xlabel("vertical stress σ (MPa)")
+        ax.set_ylabel("sub-clusters (fragments) at the end")
+        ax.set_title("Sub-clusters per series: seed means ± sd", fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+        fig.tight_layout()
+        written += save(fig, out_dir, "fragments_sweep")
+    else:
+        plt.close(fig)
+        note(f"{sweep_dir}: no fragment counts: fragments_sweep figure skipped")
+    return written
+
+
 def set_runs(set_dir):
     """Oedometer run directories directly under set_dir."""
     runs = []
@@ -1199,6 +1287,7 @@ def plot_paths(paths, out):
     if (path / "sweep.json").is_file():  # a sweep directory
         if (path / "sweep_collect.json").is_file():
             written += figure_sweep_lambda_t(path, out_dir or path / "figures")
+            written += figure_sweep_series(path, out_dir or path / "figures")
         else:
             note(f"{path}: not collected (rockcreep sweep FILE --out {path} "
                  f"--collect): no seed-spread figure")

@@ -212,9 +212,12 @@ class Figures(unittest.TestCase):
                 cases.append({"index": len(cases), "group": g, "name": name,
                               "seed": seed, "status": "complete",
                               "figures": {"lambda_t": lam * factor}})
-            groups.append({"group": g, "stress_Pa": stress, "figures": {
+            groups.append({"group": g, "stress_Pa": stress,
+                           "parameters": {"test.stress_Pa": str(stress)},
+                           "figures": {
                 "lambda_t": {"count": 2, "mean": lam,
-                             "sd": 0.2 * lam * math.sqrt(2)}}})
+                             "sd": 0.2 * lam * math.sqrt(2)},
+                "fragments": {"count": 2, "mean": 100 + g, "sd": 1.0}}})
         write_json(root / "sweep" / "sweep.json", {"cases": []})
         write_json(root / "sweep" / "sweep_collect.json", {
             "cases": cases, "groups": groups,
@@ -300,7 +303,8 @@ class Figures(unittest.TestCase):
     def test_sweep_directory(self):
         result = self.run_plot("sweep")
         self.check_figures(result, self.root / "sweep" / "figures",
-                           ["lambda_t_sweep", "lambda_t_stress"])
+                           ["lambda_t_sweep", "creep_sweep",
+                            "fragments_sweep", "lambda_t_stress"])
 
     def test_several_runs(self):
         runs = [self.root / "set" / name for name in ("0.54", "1.94")]
