@@ -376,7 +376,7 @@ void writeSweepCollection(const SweepCollection &collection) {
     fits.row().add(csvCell(series.series)).add(numberCell(series.d_max_m));
     fits.add(f.line.count).add(f.a).add(f.a_low).add(f.a_high).add(f.b).add(f.b_low);
     fits.add(f.b_high).add(f.line.r_squared).add(f.line.weighted ? "true" : "false");
-    fits.add(f.line.level);
+    fits.add(fmt::format("{}", f.line.level));
   }
   if (!collection.fits.empty()) fits.write((dir / "sweep_fits.csv").string());
   if (collection.size_law) {

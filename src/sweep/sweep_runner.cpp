@@ -6,12 +6,14 @@
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -38,10 +40,12 @@ nlohmann::json readJsonOrNull(const fs::path &path) {
   }
 }
 
-// Several array tasks may write sweep.json at once: each through its own
-// temporary file, renamed (the contents are the same).
+// Several array tasks (on several nodes) may write sweep.json at once: each
+// through its own temporary file, renamed (the contents are the same).
 void writeShared(const fs::path &path, const std::string &content) {
-  const fs::path temporary = path.string() + fmt::format(".tmp{}", ::getpid());
+  char host[256] = "";
+  ::gethostname(host, sizeof host - 1);
+  const fs::path temporary = path.string() + fmt::format(".tmp.{}.{}", host, ::getpid());
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out << content;
@@ -79,6 +83,12 @@ std::string lastLine(const fs::path &log) {
   while (std::getline(in, line))
     if (!line.empty()) last = line;
   return last;
+}
+
+// SIGINT or SIGTERM to the sweep: stop starting cases and pass it on to the running ones.
+volatile std::sig_atomic_t interrupted = 0;
+extern "C" void onInterrupt(int signal) {
+  interrupted = signal;
 }
 
 struct Running {
@@ -238,7 +248,18 @@ SweepRunResult runSweep(const SweepSpec &spec, const SweepRunOptions &options) {
 
   progress(true);
   auto lastShown = clock::now();
+  interrupted = 0;
+  struct sigaction action = {}, old_int = {}, old_term = {};
+  action.sa_handler = onInterrupt;
+  ::sigaction(SIGINT, &action, &old_int);
+  ::sigaction(SIGTERM, &action, &old_term);
+  bool passed_on = false;
   while (!queue.empty() || !running.empty()) {
+    if (interrupted && !passed_on) {
+      queue.clear(); // their directories stay as they were: not started
+      for (const Running &run : running) ::kill(run.pid, SIGTERM);
+      passed_on = true;
+    }
     while (!queue.empty() && int(running.size()) < jobs) {
       const SweepCase *one = queue.front();
       queue.pop_front();
@@ -286,8 +307,14 @@ SweepRunResult runSweep(const SweepSpec &spec, const SweepRunOptions &options) {
     }
     if (!changed) std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
+  ::sigaction(SIGINT, &old_int, nullptr);
+  ::sigaction(SIGTERM, &old_term, nullptr);
   progress(true);
   if (options.progress && terminal) std::fprintf(stderr, "\n");
+  if (interrupted)
+    result.failed.push_back(fmt::format("interrupted by signal {}: the rest of the sweep not run "
+                                        "(run the same command to resume)",
+                                        int(interrupted)));
   return result;
 }
 
