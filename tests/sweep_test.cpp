@@ -114,6 +114,14 @@ TEST(SweepFile, RowsTimesVaryAndFixedSettingsAndSeedLists) {
   EXPECT_EQ(rc::caseOverrides(spec, spec.cases[7])[2], "sample.cell_shape=\"hexagon\"");
 }
 
+TEST(SweepFile, NamesAreShortAndSafe) {
+  const rc::SweepSpec spec = parse("[vary]\ntest.end_time_s = [1e20]\n"
+                                   "sample.shapes = [\"a,b c\"]\n");
+  ASSERT_EQ(spec.cases.size(), 1u);
+  EXPECT_EQ(spec.cases[0].name, "end_time_s-1e20_shapes-a_b_c_seed-1");
+  EXPECT_EQ(rc::caseOverrides(spec, spec.cases[0])[1], "sample.shapes=\"a,b c\"");
+}
+
 TEST(SweepFile, NoVaryIsOneGroupOfSeeds) {
   const rc::SweepSpec spec = parse("seeds = 3\n");
   ASSERT_EQ(spec.cases.size(), 3u);

@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -81,9 +82,9 @@ std::string nameText(const toml::node &node) {
     text = *b ? "true" : "false";
   else if (auto s = node.value_exact<std::string>())
     text = *s;
+  text.erase(std::remove(text.begin(), text.end(), '+'), text.end()); // 1e+10: 1e10
   for (char &c : text)
     if (!std::isalnum((unsigned char)c) && c != '.' && c != '-') c = '_';
-  text.erase(std::remove(text.begin(), text.end(), '+'), text.end());
   return text;
 }
 
