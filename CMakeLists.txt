@@ -46,6 +46,7 @@ add_library(rockcreep_engine STATIC
   src/scenarios/specimen.cpp
   src/scenarios/oedometer_scenario.cpp
   src/scenarios/registry.cpp
+  src/scenarios/stop_signals.cpp
   src/record/files.cpp
   src/record/csv_read.cpp
   src/record/vtk.cpp
@@ -92,6 +93,7 @@ if(ROCKCREEP_BUILD_TESTS)
     tests/psd_test.cpp
     tests/welded_cluster_test.cpp
     tests/relaxation_test.cpp
+    tests/world_state_test.cpp
   )
   target_link_libraries(rockcreep_tests PRIVATE rockcreep::engine GTest::gtest_main)
   target_compile_definitions(rockcreep_tests PRIVATE
@@ -101,6 +103,8 @@ if(ROCKCREEP_BUILD_TESTS)
   include(GoogleTest)
   gtest_discover_tests(rockcreep_tests DISCOVERY_TIMEOUT 60)
   add_test(NAME plot_figures COMMAND ${ROCKCREEP_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/tests/plot_test.py)
+  add_test(NAME kill_and_resume COMMAND ${ROCKCREEP_PYTHON}
+           ${CMAKE_CURRENT_SOURCE_DIR}/tests/resume_test.py $<TARGET_FILE:rockcreep>)
   add_test(NAME vtk_readback COMMAND ${ROCKCREEP_PYTHON}
            ${CMAKE_CURRENT_SOURCE_DIR}/tests/vtk_readback_test.py $<TARGET_FILE:rockcreep>)
 endif()

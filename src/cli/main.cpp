@@ -116,6 +116,12 @@ int main(int argc, char **argv) {
       ->check(CLI::Range(0LL, 4294967295LL));
   run->add_flag("--quiet", quiet, "no progress on stderr");
 
+  CLI::App *resume = app.add_subcommand(
+      "resume", "continue an interrupted or killed run from its last checkpoint");
+  std::string resume_dir;
+  resume->add_option("run_dir", resume_dir, "run directory")->required();
+  resume->add_flag("--quiet", quiet, "no progress on stderr");
+
   app.add_subcommand("list", "list scenario kinds and shipped scenario files");
   CLI::App *analyze =
       app.add_subcommand("analyze", "recompute the derived figures of a finished run");
@@ -164,6 +170,11 @@ int main(int argc, char **argv) {
       std::fprintf(stderr, "rockcreep: analysis updated in %s\n", run_dir.c_str());
       return 0;
     }
+    if (app.got_subcommand("resume")) {
+      rc::resumeRun(resume_dir, quiet);
+      if (!quiet) std::fprintf(stderr, "rockcreep: run complete in %s\n", resume_dir.c_str());
+      return 0;
+    }
     if (seed >= 0) overrides.push_back(fmt::format("seed={}", seed));
     rc::RunContext context = rc::resolveScenario(scenario_file, overrides, out_dir);
     context.quiet = quiet;
@@ -174,6 +185,9 @@ int main(int argc, char **argv) {
   } catch (const rc::ScenarioError &error) {
     std::fprintf(stderr, "rockcreep: error: %s\n", error.what());
     return 2;
+  } catch (const rc::RunInterrupted &stop) {
+    std::fprintf(stderr, "rockcreep: %s\n", stop.what());
+    return rc::kExitInterrupted;
   } catch (const std::exception &error) {
     std::fprintf(stderr, "rockcreep: failed: %s\n", error.what());
     return 1;

@@ -2,9 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <fcntl.h>
 #include <fstream>
 #include <stdexcept>
+#include <unistd.h>
 
 namespace rc {
 
@@ -47,19 +51,110 @@ CsvTable &CsvTable::add(const std::string &value) {
   return *this;
 }
 
-std::string CsvTable::str() const {
-  auto joinLine = [](const std::vector<std::string> &cells) {
-    std::string line;
-    for (std::size_t i = 0; i < cells.size(); ++i) line += (i ? "," : "") + cells[i];
-    return line + "\n";
-  };
-  std::string text = joinLine(header_);
+namespace {
+std::string joinLine(const std::vector<std::string> &cells) {
+  std::string line;
+  for (std::size_t i = 0; i < cells.size(); ++i) line += (i ? "," : "") + cells[i];
+  return line + "\n";
+}
+
+std::runtime_error systemError(const std::string &what, const std::string &path) {
+  return std::runtime_error(fmt::format("cannot {} '{}': {}", what, path, std::strerror(errno)));
+}
+} // namespace
+
+std::string CsvTable::headerText() const {
+  return joinLine(header_);
+}
+
+std::string CsvTable::rowsText() const {
+  std::string text;
   for (const auto &row : rows_) {
     if (row.size() != header_.size())
       throw std::logic_error("CSV row has a different number of cells than the header");
     text += joinLine(row);
   }
   return text;
+}
+
+LineAppender LineAppender::create(const std::string &path, const std::string &first_lines) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw systemError("create", path);
+  LineAppender file(path, fd, 0);
+  file.append(first_lines);
+  return file;
+}
+
+LineAppender LineAppender::cutTo(const std::string &path, std::uint64_t size_bytes) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CLOEXEC);
+  if (fd < 0) throw systemError("open", path);
+  LineAppender file(path, fd, size_bytes);
+  const off_t size = ::lseek(fd, 0, SEEK_END);
+  if (size < 0) throw systemError("read", path);
+  if (std::uint64_t(size) < size_bytes)
+    throw std::runtime_error(fmt::format("'{}' has {} bytes, fewer than the {} the checkpoint "
+                                         "recorded: rows it needs are gone",
+                                         path, size, size_bytes));
+  char last = '\n';
+  if (size_bytes > 0 && ::pread(fd, &last, 1, off_t(size_bytes - 1)) != 1)
+    throw systemError("read", path);
+  if (last != '\n')
+    throw std::runtime_error(fmt::format(
+        "'{}' does not end a line at byte {} where the checkpoint says", path, size_bytes));
+  if (::ftruncate(fd, off_t(size_bytes)) != 0) throw systemError("cut", path);
+  if (::lseek(fd, off_t(size_bytes), SEEK_SET) < 0) throw systemError("seek", path);
+  return file;
+}
+
+LineAppender::LineAppender(LineAppender &&other) noexcept
+    : path_(std::move(other.path_)), fd_(other.fd_), size_bytes_(other.size_bytes_) {
+  other.fd_ = -1;
+}
+
+LineAppender &LineAppender::operator=(LineAppender &&other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    path_ = std::move(other.path_);
+    fd_ = other.fd_;
+    size_bytes_ = other.size_bytes_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+LineAppender::~LineAppender() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void LineAppender::append(const std::string &lines) {
+  std::size_t done = 0;
+  while (done < lines.size()) {
+    const ssize_t n = ::write(fd_, lines.data() + done, lines.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int error = n < 0 ? errno : ENOSPC;
+      // No half line on disk: back to the last whole line.
+      if (::ftruncate(fd_, off_t(size_bytes_)) == 0) ::lseek(fd_, off_t(size_bytes_), SEEK_SET);
+      errno = error;
+      throw systemError("write", path_);
+    }
+    done += std::size_t(n);
+  }
+  size_bytes_ += lines.size();
+}
+
+void LineAppender::sync() {
+  if (::fsync(fd_) != 0) throw systemError("sync", path_);
+}
+
+void syncFile(const std::string &path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw systemError("open", path);
+  const int status = ::fsync(fd);
+  const int error = errno;
+  ::close(fd);
+  errno = error;
+  if (status != 0) throw systemError("sync", path);
 }
 
 } // namespace rc

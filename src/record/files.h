@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -23,12 +24,51 @@ public:
   CsvTable &add(long long value);
   CsvTable &add(int value) { return add((long long)value); }
   CsvTable &add(const std::string &value);
-  std::string str() const;
+  std::string str() const { return headerText() + rowsText(); }
+  std::string headerText() const; ///< the header line
+  std::string rowsText() const;   ///< the rows' lines, without the header
   void write(const std::string &path) const { writeFileAtomic(path, str()); }
 
 private:
   std::vector<std::string> header_;
   std::vector<std::vector<std::string>> rows_;
 };
+
+/// A file that grows by whole lines (a streamed CSV table). Each append is
+/// one write(2) of complete lines, with no buffer in the process: a killed run
+/// keeps every line appended before it and never half a line. No fsync per
+/// line (the lines are safe from the process dying, not from the machine
+/// crashing); sync() makes them durable, before a checkpoint refers to them.
+/// Errors throw std::runtime_error naming the file and the system's reason.
+class LineAppender {
+public:
+  /// Creates (or empties) the file and writes `first_lines` (a header).
+  static LineAppender create(const std::string &path, const std::string &first_lines);
+  /// Opens an existing file and cuts it back to size_bytes (what a checkpoint
+  /// recorded); throws if it is shorter or does not end a line there.
+  static LineAppender cutTo(const std::string &path, std::uint64_t size_bytes);
+  LineAppender(LineAppender &&other) noexcept;
+  LineAppender &operator=(LineAppender &&other) noexcept;
+  LineAppender(const LineAppender &) = delete;
+  LineAppender &operator=(const LineAppender &) = delete;
+  ~LineAppender();
+
+  /// Appends whole lines (text ending in a newline). A short write (disk full)
+  /// is cut back off before the error is thrown.
+  void append(const std::string &lines);
+  void sync();
+  std::uint64_t sizeBytes() const { return size_bytes_; }
+  const std::string &path() const { return path_; }
+
+private:
+  LineAppender(std::string path, int fd, std::uint64_t size_bytes)
+      : path_(std::move(path)), fd_(fd), size_bytes_(size_bytes) {}
+  std::string path_;
+  int fd_ = -1;
+  std::uint64_t size_bytes_ = 0;
+};
+
+/// fsync of a file already written (e.g. by writeFileAtomic). Throws std::runtime_error.
+void syncFile(const std::string &path);
 
 } // namespace rc

@@ -17,12 +17,16 @@ public:
   /// Writes the collection (atomically).
   void write(const std::string &path) const;
 
-private:
   struct Dataset {
-    double step;
-    int part;
+    double step = 0.0;
+    int part = 0;
     std::string file, label;
   };
+  /// The datasets so far, and back (a resumed run's collection).
+  const std::vector<Dataset> &datasets() const { return datasets_; }
+  void setDatasets(std::vector<Dataset> datasets) { datasets_ = std::move(datasets); }
+
+private:
   std::vector<Dataset> datasets_;
 };
 

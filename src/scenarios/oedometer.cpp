@@ -10,6 +10,7 @@
 #include "relax/relaxation.h"
 #include "scenarios/specimen.h"
 #include "units/random.h"
+#include "world/world_serialize.h"
 
 #include <fmt/format.h>
 
@@ -21,6 +22,48 @@
 
 namespace rc {
 
+// The fields of the run's state (record/state_io.h), found by argument lookup.
+template <class A> void serialize(A &a, CreepRow &r) {
+  a(r.time_s, r.steps, r.axial_strain, r.porosity, r.kind, r.bonds_broken, r.fragments,
+    r.clusters_broken, r.subcritical_cracks, r.critical_cracks, r.platen_stress_Pa,
+    r.max_overlap_m);
+}
+template <class A> void serialize(A &a, StressIntensity &k) {
+  a(k.mode_I, k.mode_II);
+}
+template <class A> void serialize(A &a, FailureRow &r) {
+  a(r.time_s, r.particle, r.bond, r.bond_point_m, r.k, r.kink_angle_rad, r.ke_over_kc,
+    r.drawn_half_length_m, r.half_length_m, r.kind, r.pattern, r.pieces);
+}
+template <class A> void serialize(A &a, RelaxCounts &c) {
+  a(c.events, c.skipped, c.local, c.global, c.rounds, c.region_fragments_max,
+    c.region_fragments_sum);
+}
+template <class A> void serialize(A &a, DefectRow &r) {
+  a(r.event, r.skipped, r.global, r.rounds, r.steps, r.reference_steps, r.event_strain,
+    r.reference_strain, r.top_ke_change_median, r.top_ke_change_max, r.next_life_change_decades);
+}
+template <class A> void serialize(A &a, FragmentRecord &f) {
+  a(f.fragment, f.particle, f.cells, f.area_m2, f.equivalent_diameter_m, f.min_feret_m, f.mass_kg,
+    f.centroid_m);
+}
+template <class A> void serialize(A &a, OedometerResult &r) {
+  a(r.particles, r.cells, r.solid_area_m2, r.preparation_porosity, r.initial_height_m,
+    r.instantaneous_strain, r.final_strain, r.end_time_s, r.stop_reason, r.warnings_step_cap,
+    r.relax_counts, r.time_settling_s, r.time_contacts_s, r.time_bonds_s, r.time_cracks_s,
+    r.time_rebuild_s, r.creep, r.failures, r.defects, r.fragments_prepared, r.fragments_final);
+}
+template <class A> void serialize(A &a, MtsResult &m) {
+  a(m.kink_angle_rad, m.equivalent_Pa_sqrt_m);
+}
+template <class A> void serialize(A &a, CrackEvaluation &c) {
+  a(c.fragment, c.particle, c.bond, c.half_length_m, c.normal_stress_Pa, c.shear_stress_Pa, c.k,
+    c.mts, c.closed, c.state);
+}
+template <class A> void serialize(A &a, PvdCollection::Dataset &d) {
+  a(d.step, d.part, d.file, d.label);
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -29,16 +72,29 @@ double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+/// Where the run is between two event boundaries.
+enum class Phase : std::uint8_t { instantaneous, creep };
+
 class OedometerTest {
 public:
   OedometerTest(const OedometerDef &def, std::uint64_t seed)
       : def_(def), rng_(seed, 0), bond_loads_(def.bond) {}
-  OedometerResult run(const std::string &vtk_dir, const ProgressFn &progress);
+  OedometerResult run(const std::string &vtk_dir, const OedometerHooks &hooks);
+  OedometerResult resume(const std::string &state, const std::string &source,
+                         const std::string &vtk_dir, const OedometerHooks &hooks);
   std::vector<BondLoadProbe> probe(const std::vector<double> &stresses_Pa,
                                    const std::vector<BondLoadModel> &models, bool cold_start);
+  /// Every member that carries over from one event boundary to the next.
+  template <class Archive> void fields(Archive &a);
 
 private:
   void build();
+  void makeRelaxers();
+  /// From the loaded state on: the instantaneous cascade, then creep.
+  OedometerResult continueRun(const std::string &vtk_dir);
+  /// The world made again, the caller's checkpoint; true: stop.
+  bool eventBoundary();
+  bool failCritical(const std::string &vtk_dir);
   long prepare();
   long loadTo(double stress_Pa);
   long settleEquilibrium();
@@ -84,7 +140,21 @@ private:
   int bonds_broken_ = 0;
   PvdCollection pvd_; ///< the VTK snapshots so far
   int snapshots_written_ = 0;
+  std::size_t failures_streamed_ = 0; ///< failure rows given to OedometerHooks::rows
+  OedometerHooks hooks_;
+  Phase phase_ = Phase::instantaneous;
+  double time_s_ = 0.0;                 ///< creep time
+  std::vector<CrackEvaluation> cracks_; ///< the cracks at the current equilibrium
 };
+
+constexpr char kStateMagic[] = "rockcreep oedometer state 1";
+
+template <class A> void OedometerTest::fields(A &a) {
+  a(result_, top_, top_half_thickness_m_, bottom_surface_y_m_, applied_force_N_, min_cell_radius_m_,
+    creep_time_step_s_, drawn_half_length_m_, bond_offset_, next_snapshot_events_, patterns_seen_,
+    last_contacts_, last_cracks_, bonds_broken_, snapshots_written_, failures_streamed_, phase_,
+    time_s_, cracks_);
+}
 
 void OedometerTest::build() {
   std::vector<PlacedParticle> particles;
@@ -151,7 +221,11 @@ void OedometerTest::build() {
   top_ = world_->addBoundary({W / 2, region_height_m + 1e-3 + top_half_thickness_m_},
                              {W / 2 - 2.5e-4, top_half_thickness_m_},
                              BoundaryMotion::force_controlled, def_.wall_friction, specimen_mass);
+  makeRelaxers();
+}
 
+void OedometerTest::makeRelaxers() {
+  const double W = def_.width_m;
   RelaxDef relax = def_.relax;
   relax.reference_length_m = min_cell_radius_m_;
   relax.stress_Pa = def_.stress_Pa;
@@ -333,6 +407,11 @@ void OedometerTest::record(const char *kind, long steps, const std::vector<Crack
     row.critical_cracks += c.state == CrackState::critical;
   }
   result_.creep.push_back(row);
+  if (hooks_.rows)
+    hooks_.rows(std::vector<FailureRow>(result_.failures.begin() + long(failures_streamed_),
+                                        result_.failures.end()),
+                row);
+  failures_streamed_ = result_.failures.size();
 }
 
 // Fragments, and once loaded, bonds (K_e / K_c, state) and contact force
@@ -415,80 +494,130 @@ long OedometerTest::loadTo(double stress_Pa) {
   return settleEquilibrium();
 }
 
-OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn &progress) {
+OedometerResult OedometerTest::run(const std::string &vtk_dir, const OedometerHooks &hooks) {
+  hooks_ = hooks;
   build();
   snapshot(vtk_dir, "initial", 0.0);
   long steps = prepare();
   snapshot(vtk_dir, "prepared", 0.0);
   steps += loadTo(def_.stress_Pa);
+  time_s_ = 0.0;
+  cracks_ = evaluate();
+  record("loading", steps, cracks_, time_s_);
+  phase_ = Phase::instantaneous;
+  return continueRun(vtk_dir);
+}
 
-  // Instantaneous phase: every crack at K_c fails, cascade until none.
-  double time_s = 0.0;
-  std::vector<CrackEvaluation> cracks = evaluate();
-  record("loading", steps, cracks, time_s);
-  auto failCritical = [&](std::vector<CrackEvaluation> &current) {
-    std::vector<const CrackEvaluation *> critical;
-    for (const CrackEvaluation &c : current)
-      if (c.state == CrackState::critical) critical.push_back(&c);
-    if (critical.empty()) return false;
-    std::stable_sort(critical.begin(), critical.end(), [](const auto *a, const auto *b) {
-      return a->mts.equivalent_Pa_sqrt_m > b->mts.equivalent_Pa_sqrt_m;
-    });
-    for (const CrackEvaluation *c : critical) fail(*c, time_s, "critical");
-    const long event_steps = relaxAfterFailures();
-    current = evaluate();
-    record("critical", event_steps, current, time_s);
-    periodicSnapshot(vtk_dir, time_s);
-    return true;
-  };
-  while (int(result_.failures.size()) < def_.max_events && failCritical(cracks)) {
-    if (progress) progress(result_);
-  }
-  result_.instantaneous_strain = result_.creep.back().axial_strain;
-  snapshot(vtk_dir, "loaded", time_s);
+OedometerResult OedometerTest::resume(const std::string &state, const std::string &source,
+                                      const std::string &vtk_dir, const OedometerHooks &hooks) {
+  hooks_ = hooks;
+  StateReader in(state, source);
+  if (in.get<std::string>() != kStateMagic)
+    throw std::runtime_error(source + ": not an oedometer state of this version");
+  WorldState world;
+  std::string rng_state;
+  std::vector<PvdCollection::Dataset> datasets;
+  in(world, rng_state, datasets);
+  fields(in);
+  if (!in.atEnd()) throw std::runtime_error(source + ": bytes after the end of the state");
+  rng_.setState(rng_state);
+  pvd_.setDatasets(std::move(datasets));
+  world_ = std::make_unique<World>(world.def);
+  world_->restore(world);
+  makeRelaxers();
+  return continueRun(vtk_dir);
+}
 
-  // Creep: jump to the next subcritical failure, growing every crack exactly.
-  result_.stop_reason = "event cap";
-  while (int(result_.failures.size()) < def_.max_events) {
-    if (failCritical(cracks)) {
-      if (progress) progress(result_);
+bool OedometerTest::eventBoundary() {
+  // Always, checkpoint or not: a state at any boundary then continues exactly.
+  const auto start = Clock::now();
+  world_->rebuild();
+  result_.time_rebuild_s += secondsSince(start);
+  if (!hooks_.boundary) return false;
+  return hooks_.boundary([this] {
+    StateWriter out;
+    out(std::string(kStateMagic), world_->state(), rng_.state(), pvd_.datasets());
+    fields(out);
+    return out.bytes();
+  });
+}
+
+// Instantaneous phase, and creep whenever a failure left cracks at K_c: every
+// critical crack fails, strongest first, then one relaxation.
+bool OedometerTest::failCritical(const std::string &vtk_dir) {
+  std::vector<const CrackEvaluation *> critical;
+  for (const CrackEvaluation &c : cracks_)
+    if (c.state == CrackState::critical) critical.push_back(&c);
+  if (critical.empty()) return false;
+  std::stable_sort(critical.begin(), critical.end(), [](const auto *a, const auto *b) {
+    return a->mts.equivalent_Pa_sqrt_m > b->mts.equivalent_Pa_sqrt_m;
+  });
+  for (const CrackEvaluation *c : critical) fail(*c, time_s_, "critical");
+  const long event_steps = relaxAfterFailures();
+  cracks_ = evaluate();
+  record("critical", event_steps, cracks_, time_s_);
+  periodicSnapshot(vtk_dir, time_s_);
+  return true;
+}
+
+OedometerResult OedometerTest::continueRun(const std::string &vtk_dir) {
+  while (true) {
+    if (eventBoundary()) {
+      result_.interrupted = true;
+      return result_;
+    }
+    if (phase_ == Phase::instantaneous) {
+      // Every crack at K_c fails, cascade until none.
+      if (int(result_.failures.size()) < def_.max_events && failCritical(vtk_dir)) {
+        if (hooks_.progress) hooks_.progress(result_);
+        continue;
+      }
+      result_.instantaneous_strain = result_.creep.back().axial_strain;
+      snapshot(vtk_dir, "loaded", time_s_);
+      phase_ = Phase::creep;
+      result_.stop_reason = "event cap";
+    }
+    // Creep: jump to the next subcritical failure, growing every crack exactly.
+    if (int(result_.failures.size()) >= def_.max_events) break;
+    if (failCritical(vtk_dir)) {
+      if (hooks_.progress) hooks_.progress(result_);
       continue;
     }
     std::vector<LoadedCrack> loaded;
-    for (const CrackEvaluation &c : cracks)
+    for (const CrackEvaluation &c : cracks_)
       loaded.push_back({c.half_length_m, c.mts.equivalent_Pa_sqrt_m});
     const CreepJump jump = nextCreepJump(def_.crack, loaded);
-    const double remaining_s = def_.end_time_s - time_s;
+    const double remaining_s = def_.end_time_s - time_s_;
     const bool last = jump.crack < 0 || jump.jump_s >= remaining_s;
     // With no subcritical crack left nothing changes any more: the run ends now.
     const double jump_s = jump.crack < 0 ? 0.0 : std::min(jump.jump_s, remaining_s);
     growCracks(def_.crack, loaded, jump_s, last ? -1 : jump.crack);
-    for (std::size_t i = 0; i < cracks.size(); ++i) {
-      world_->particle(cracks[i].particle).crack_half_length_m[cracks[i].bond] =
+    for (std::size_t i = 0; i < cracks_.size(); ++i) {
+      world_->particle(cracks_[i].particle).crack_half_length_m[cracks_[i].bond] =
           loaded[i].half_length_m;
       const double growth =
-          std::sqrt(loaded[i].half_length_m / cracks[i].half_length_m); // K ~ sqrt(a)
-      cracks[i].k = {cracks[i].k.mode_I * growth, cracks[i].k.mode_II * growth};
-      cracks[i].half_length_m = loaded[i].half_length_m;
-      cracks[i].mts.equivalent_Pa_sqrt_m = loaded[i].equivalent_Pa_sqrt_m;
+          std::sqrt(loaded[i].half_length_m / cracks_[i].half_length_m); // K ~ sqrt(a)
+      cracks_[i].k = {cracks_[i].k.mode_I * growth, cracks_[i].k.mode_II * growth};
+      cracks_[i].half_length_m = loaded[i].half_length_m;
+      cracks_[i].mts.equivalent_Pa_sqrt_m = loaded[i].equivalent_Pa_sqrt_m;
     }
-    time_s += jump_s;
+    time_s_ += jump_s;
     if (last) {
       result_.stop_reason = jump.crack < 0 ? "no subcritical crack" : "end time";
-      record("end", 0, cracks, time_s);
+      record("end", 0, cracks_, time_s_);
       break;
     }
-    fail(cracks[jump.crack], time_s, "subcritical");
+    fail(cracks_[jump.crack], time_s_, "subcritical");
     const long event_steps = relaxAfterFailures();
-    cracks = evaluate();
-    record("subcritical", event_steps, cracks, time_s);
-    periodicSnapshot(vtk_dir, time_s);
-    if (progress) progress(result_);
+    cracks_ = evaluate();
+    record("subcritical", event_steps, cracks_, time_s_);
+    periodicSnapshot(vtk_dir, time_s_);
+    if (hooks_.progress) hooks_.progress(result_);
   }
-  result_.end_time_s = time_s;
+  result_.end_time_s = time_s_;
   result_.final_strain = result_.creep.back().axial_strain;
   result_.fragments_final = fragmentRecords(*world_);
-  snapshot(vtk_dir, "final", time_s);
+  snapshot(vtk_dir, "final", time_s_);
   return result_;
 }
 
@@ -560,8 +689,22 @@ std::vector<BondLoadProbe> probeBondLoads(const OedometerDef &def, std::uint64_t
 
 OedometerResult runOedometer(const OedometerDef &def, std::uint64_t seed,
                              const std::string &vtk_dir, const ProgressFn &progress) {
+  OedometerHooks hooks;
+  hooks.progress = progress;
+  return runOedometer(def, seed, vtk_dir, hooks);
+}
+
+OedometerResult runOedometer(const OedometerDef &def, std::uint64_t seed,
+                             const std::string &vtk_dir, const OedometerHooks &hooks) {
   OedometerTest test(def, seed);
-  return test.run(vtk_dir, progress);
+  return test.run(vtk_dir, hooks);
+}
+
+OedometerResult resumeOedometer(const OedometerDef &def, const std::string &state,
+                                const std::string &source, const std::string &vtk_dir,
+                                const OedometerHooks &hooks) {
+  OedometerTest test(def, 0); // the seed's stream comes back with the state
+  return test.resume(state, source, vtk_dir, hooks);
 }
 
 } // namespace rc

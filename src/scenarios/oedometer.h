@@ -6,6 +6,13 @@
 // top platen holding the stress. Every equilibrium is settled by Box2D (rigid
 // fragments, rigid contacts); the contact forces that load the bonds come from
 // the bond-load model at that geometry (min_energy by default).
+//
+// Event boundaries: after every settled equilibrium with failures (and after
+// loading) the run streams its new rows, makes its Box2D world again from the
+// world's plain state (World::rebuild) and may save or stop. Because the world
+// is made again at every boundary whether or not a checkpoint is taken, a run
+// resumed from the state of any boundary continues exactly as the run that
+// was not stopped.
 #pragma once
 
 #include "bonds/bond_network.h"
@@ -132,9 +139,11 @@ struct OedometerResult {
   double final_strain = 0.0;
   double end_time_s = 0.0;
   std::string stop_reason;
+  bool interrupted = false; ///< stopped at a boundary by OedometerHooks::boundary
   int warnings_step_cap = 0;
   RelaxCounts relax_counts;
   double time_settling_s = 0.0, time_contacts_s = 0.0, time_bonds_s = 0.0, time_cracks_s = 0.0;
+  double time_rebuild_s = 0.0; ///< making the world again at event boundaries
   std::vector<CreepRow> creep;
   std::vector<FailureRow> failures;
   std::vector<DefectRow> defects;                 ///< with OedometerDef::probe_defect
@@ -145,10 +154,31 @@ struct OedometerResult {
 /// Progress of a long run: creep time, events so far, and a line of text.
 using ProgressFn = std::function<void(const OedometerResult &)>;
 
+/// What a streaming, resumable run tells its caller as it goes.
+struct OedometerHooks {
+  ProgressFn progress;
+  /// At every equilibrium: the failures since the last one, then its creep row.
+  std::function<void(const std::vector<FailureRow> &failures, const CreepRow &row)> rows;
+  /// At every event boundary, after rows: `state` returns the run's whole
+  /// state there (for resumeOedometer). Returning true stops the run there
+  /// (OedometerResult::interrupted).
+  std::function<bool(const std::function<std::string()> &state)> boundary;
+};
+
 /// Runs one specimen. vtk_dir, if not empty, receives VTK snapshots and their
 /// collection run.pvd; def.tables_dir the snapshots' tables.
 OedometerResult runOedometer(const OedometerDef &def, std::uint64_t seed,
                              const std::string &vtk_dir = "", const ProgressFn &progress = {});
+OedometerResult runOedometer(const OedometerDef &def, std::uint64_t seed,
+                             const std::string &vtk_dir, const OedometerHooks &hooks);
+/// Continues a run from the state an OedometerHooks::boundary gave, with the
+/// same definition: the rows, files and result are those of the run that was
+/// not stopped, from that boundary on (the result holds every row). `source`
+/// names the state in errors. Throws std::runtime_error for a state that
+/// does not read back.
+OedometerResult resumeOedometer(const OedometerDef &def, const std::string &state,
+                                const std::string &source, const std::string &vtk_dir,
+                                const OedometerHooks &hooks);
 
 /// Bond loads of a prepared specimen at one stress under one bond-load model
 /// (no breakage): the figures that compare the models (DESIGN.md, issue 3).

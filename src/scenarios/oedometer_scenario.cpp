@@ -4,7 +4,9 @@
 #include "record/csv_read.h"
 #include "record/files.h"
 #include "record/snapshot_tables.h"
+#include "record/state_io.h"
 #include "scenarios/common_params.h"
+#include "scenarios/stop_signals.h"
 
 #include <fmt/format.h>
 
@@ -13,7 +15,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
@@ -122,6 +126,14 @@ std::vector<ParamSpec> oedometerParams() {
           "admissible profile: neighbourhood settles (others held) before a whole-specimen "
           "one; 0: none",
           d.relax.max_rounds, 0, 100),
+      integerParam("checkpoint.every_failures",
+                   "write checkpoint.bin at the first event boundary after this many failures "
+                   "since the last (0: not by count); results do not depend on it",
+                   100, 0, 1e9),
+      numberParam("checkpoint.every_minutes", "min",
+                  "and at the first boundary this many minutes of wall time after the last (0: "
+                  "not by time)",
+                  5.0, 0.0, 1e6),
       integerParam("numerics.velocity_iterations", "Box2D velocity iterations",
                    d.velocity_iterations, 1, 10000),
       integerParam("numerics.position_iterations", "Box2D position iterations",
@@ -196,7 +208,92 @@ nlohmann::json writePsdOutputs(const std::filesystem::path &out,
                            "the standard sieves of psd_sieves.csv"}}}};
 }
 
-void runOedometerScenario(const RunContext &context) {
+CsvTable creepTable() {
+  return CsvTable({"time_s", "steps", "axial_strain", "porosity", "kind", "bonds_broken",
+                   "fragments", "clusters_broken", "subcritical_cracks", "critical_cracks",
+                   "platen_stress_Pa", "max_overlap_m"});
+}
+
+CsvTable eventsTable() {
+  return CsvTable({"time_s", "particle", "bond", "bond_x_m", "bond_y_m", "K_I_Pa_sqrt_m",
+                   "K_II_Pa_sqrt_m", "theta0_deg", "Ke_over_Kc", "drawn_half_length_m",
+                   "half_length_m", "kind", "pattern", "pieces"});
+}
+
+void addRow(CsvTable &table, const CreepRow &r) {
+  table.row()
+      .add(r.time_s)
+      .add((long long)r.steps)
+      .add(r.axial_strain)
+      .add(r.porosity)
+      .add(r.kind)
+      .add(r.bonds_broken)
+      .add(r.fragments)
+      .add(r.clusters_broken)
+      .add(r.subcritical_cracks)
+      .add(r.critical_cracks)
+      .add(r.platen_stress_Pa)
+      .add(r.max_overlap_m);
+}
+
+void addRow(CsvTable &table, const FailureRow &f) {
+  table.row()
+      .add(f.time_s)
+      .add(f.particle)
+      .add(f.bond)
+      .add(f.bond_point_m.x())
+      .add(f.bond_point_m.y())
+      .add(f.k.mode_I)
+      .add(f.k.mode_II)
+      .add(f.kink_angle_rad * 180.0 / std::numbers::pi)
+      .add(f.ke_over_kc)
+      .add(f.drawn_half_length_m)
+      .add(f.half_length_m)
+      .add(f.kind)
+      .add(f.pattern)
+      .add(f.pieces);
+}
+
+// checkpoint.bin: what the run was (its parameters and seed, so a resume can
+// tell it belongs here), how long creep.csv and events.csv were, the state.
+constexpr char kCheckpointMagic[] = "rockcreep checkpoint 1";
+constexpr char kCheckpointFile[] = "checkpoint.bin";
+struct Checkpoint {
+  std::string run; ///< version, seed and parameters of the run
+  std::uint64_t creep_rows = 0, creep_bytes = 0, event_rows = 0, event_bytes = 0;
+  std::string state; ///< resumeOedometer's
+};
+template <class A> void serialize(A &a, Checkpoint &c) {
+  a(c.run, c.creep_rows, c.creep_bytes, c.event_rows, c.event_bytes, c.state);
+}
+
+std::string runIdentity(const RunContext &context) {
+  return fmt::format("{} seed {} {}", ROCKCREEP_VERSION, context.seed,
+                     context.params.toJson().dump());
+}
+
+Checkpoint readCheckpoint(const std::string &path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw ScenarioError(fmt::format("{}: no checkpoint (the run stopped before its first event "
+                                    "boundary, after loading): run it again",
+                                    path));
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  StateReader reader(bytes, path);
+  Checkpoint checkpoint;
+  try {
+    if (reader.get<std::string>() != kCheckpointMagic)
+      throw std::runtime_error(path + ": not a rockcreep checkpoint of this version");
+    reader(checkpoint);
+  } catch (const std::runtime_error &error) {
+    throw ScenarioError(error.what());
+  }
+  return checkpoint;
+}
+
+// One run or its continuation: creep.csv and events.csv grow a row at a time,
+// checkpoints at event boundaries, a clean stop on SIGINT, SIGTERM, SIGUSR1.
+void runOrResumeOedometer(const RunContext &context, bool resume) {
   namespace fs = std::filesystem;
   OedometerDef def = oedometerDef(context.params, context.scenario_file);
   const fs::path out(context.out_dir);
@@ -206,12 +303,33 @@ void runOedometerScenario(const RunContext &context) {
   if (context.params.flag("output.tables")) def.tables_dir = (out / "snapshots").string();
   if (!vtk_dir.empty()) fs::create_directories(vtk_dir);
 
+  const std::string creep_path = (out / "creep.csv").string(),
+                    events_path = (out / "events.csv").string(),
+                    checkpoint_path = (out / kCheckpointFile).string();
+  const std::string identity = runIdentity(context);
+  Checkpoint resumed;
+  std::optional<LineAppender> creep_file, events_file;
+  if (resume) {
+    resumed = readCheckpoint(checkpoint_path);
+    if (resumed.run != identity)
+      throw ScenarioError(fmt::format("{}: the checkpoint is of another run or build than the "
+                                      "manifest's (version {}, seed {})",
+                                      checkpoint_path, ROCKCREEP_VERSION, context.seed));
+    creep_file = LineAppender::cutTo(creep_path, resumed.creep_bytes);
+    events_file = LineAppender::cutTo(events_path, resumed.event_bytes);
+  } else {
+    fs::remove(checkpoint_path); // a checkpoint is of this run only
+    creep_file = LineAppender::create(creep_path, creepTable().headerText());
+    events_file = LineAppender::create(events_path, eventsTable().headerText());
+  }
+
   // Progress: one updating line on a terminal, plain lines every 10 s otherwise.
   const bool terminal = isatty(fileno(stderr));
   const auto start = std::chrono::steady_clock::now();
   double last_print = -1e9;
   double first_log_t = INFINITY, first_wall = 0.0;
-  auto progress = [&](const OedometerResult &r) {
+  OedometerHooks hooks;
+  hooks.progress = [&](const OedometerResult &r) {
     if (context.quiet || r.creep.empty()) return;
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -239,48 +357,69 @@ void runOedometerScenario(const RunContext &context) {
                  row.fragments, row.clusters_broken, row.axial_strain, wall, remaining.c_str(),
                  terminal ? "   " : "\n");
   };
-  const OedometerResult result = runOedometer(def, context.seed, vtk_dir, progress);
+  std::uint64_t creep_rows = resumed.creep_rows, event_rows = resumed.event_rows;
+  hooks.rows = [&](const std::vector<FailureRow> &failures, const CreepRow &row) {
+    CsvTable events = eventsTable(), creep = creepTable();
+    for (const FailureRow &f : failures) addRow(events, f);
+    addRow(creep, row);
+    events_file->append(events.rowsText());
+    creep_file->append(creep.rowsText());
+    event_rows += failures.size();
+    ++creep_rows;
+  };
+  // Checkpoints: at the first boundary (after loading, often the longest
+  // stretch), then by failures and minutes, and on a stop signal.
+  const std::int64_t every_failures = context.params.integer("checkpoint.every_failures");
+  const double every_s = 60.0 * context.params.number("checkpoint.every_minutes");
+  bool any_checkpoint = resume;
+  double checkpoint_s = 0.0;
+  int checkpoints_written = 0;
+  std::size_t checkpoint_bytes = 0;
+  std::uint64_t last_events = event_rows;
+  auto last_time = std::chrono::steady_clock::now();
+  const StopSignals signals;
+  hooks.boundary = [&](const std::function<std::string()> &state) {
+    const int signal = StopSignals::received();
+    const double since_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_time).count();
+    const bool due = !any_checkpoint ||
+                     (every_failures > 0 && event_rows >= last_events + every_failures) ||
+                     (every_s > 0.0 && since_s >= every_s) || signal != 0;
+    if (!due) return false;
+    const auto started = std::chrono::steady_clock::now();
+    // The rows the checkpoint counts are on disk before it is.
+    creep_file->sync();
+    events_file->sync();
+    StateWriter writer;
+    writer(std::string(kCheckpointMagic),
+           Checkpoint{identity, creep_rows, creep_file->sizeBytes(), event_rows,
+                      events_file->sizeBytes(), state()});
+    writeFileAtomic(checkpoint_path, writer.bytes());
+    syncFile(checkpoint_path);
+    checkpoint_s +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    ++checkpoints_written;
+    checkpoint_bytes = writer.bytes().size();
+    any_checkpoint = true;
+    last_events = event_rows;
+    last_time = std::chrono::steady_clock::now();
+    return signal != 0;
+  };
+
+  const OedometerResult result =
+      resume ? resumeOedometer(def, resumed.state, checkpoint_path, vtk_dir, hooks)
+             : runOedometer(def, context.seed, vtk_dir, hooks);
   if (!context.quiet && terminal) std::fprintf(stderr, "\n");
-
-  CsvTable creep({"time_s", "steps", "axial_strain", "porosity", "kind", "bonds_broken",
-                  "fragments", "clusters_broken", "subcritical_cracks", "critical_cracks",
-                  "platen_stress_Pa", "max_overlap_m"});
-  for (const CreepRow &r : result.creep)
-    creep.row()
-        .add(r.time_s)
-        .add((long long)r.steps)
-        .add(r.axial_strain)
-        .add(r.porosity)
-        .add(r.kind)
-        .add(r.bonds_broken)
-        .add(r.fragments)
-        .add(r.clusters_broken)
-        .add(r.subcritical_cracks)
-        .add(r.critical_cracks)
-        .add(r.platen_stress_Pa)
-        .add(r.max_overlap_m);
-  creep.write((out / "creep.csv").string());
-
-  CsvTable events({"time_s", "particle", "bond", "bond_x_m", "bond_y_m", "K_I_Pa_sqrt_m",
-                   "K_II_Pa_sqrt_m", "theta0_deg", "Ke_over_Kc", "drawn_half_length_m",
-                   "half_length_m", "kind", "pattern", "pieces"});
-  for (const FailureRow &f : result.failures)
-    events.row()
-        .add(f.time_s)
-        .add(f.particle)
-        .add(f.bond)
-        .add(f.bond_point_m.x())
-        .add(f.bond_point_m.y())
-        .add(f.k.mode_I)
-        .add(f.k.mode_II)
-        .add(f.kink_angle_rad * 180.0 / std::numbers::pi)
-        .add(f.ke_over_kc)
-        .add(f.drawn_half_length_m)
-        .add(f.half_length_m)
-        .add(f.kind)
-        .add(f.pattern)
-        .add(f.pieces);
-  events.write((out / "events.csv").string());
+  if (result.interrupted) {
+    const int signal = StopSignals::received();
+    throw RunInterrupted(
+        fmt::format("interrupted by {} at {} failures, creep time {:.6g} s; checkpoint {} "
+                    "written: continue with `rockcreep resume {}`",
+                    StopSignals::name(signal), result.failures.size(),
+                    result.creep.empty() ? 0.0 : result.creep.back().time_s, checkpoint_path,
+                    context.out_dir),
+        StopSignals::name(signal), int(result.failures.size()));
+  }
 
   if (def.probe_defect) {
     CsvTable defect({"event", "relaxation", "rounds", "steps", "reference_steps", "event_strain",
@@ -355,16 +494,32 @@ void runOedometerScenario(const RunContext &context) {
                            {"neighbourhood_fragments_max", relax.region_fragments_max},
                            {"neighbourhood_fragments_mean",
                             relax.local ? double(relax.region_fragments_sum) / relax.local : 0.0}};
-  summary["run_time_s"] = {{"equilibration", result.time_settling_s},
-                           {"contact_forces", result.time_contacts_s},
-                           {"bond_solves", result.time_bonds_s},
-                           {"crack_evaluation", result.time_cracks_s}};
+  summary["run_time_s"] = {
+      {"equilibration", result.time_settling_s},
+      {"contact_forces", result.time_contacts_s},
+      {"bond_solves", result.time_bonds_s},
+      {"crack_evaluation", result.time_cracks_s},
+      {"world_rebuild", result.time_rebuild_s},
+      {"world_rebuilds", std::count_if(result.creep.begin(), result.creep.end(),
+                                       [](const CreepRow &r) { return r.kind != "end"; })},
+      {"checkpoints", checkpoint_s},
+      {"checkpoints_written", checkpoints_written},
+      {"checkpoint_bytes", checkpoint_bytes}};
   summary["psd"] =
       writePsdOutputs(out, result.fragments_prepared, result.fragments_final, def.sieve_size);
   writeJson((out / "summary.json").string(), summary);
+  fs::remove(checkpoint_path); // complete: nothing to resume
   if (result.warnings_step_cap > 0 && !context.quiet)
     std::fprintf(stderr, "rockcreep: warning: %d equilibria stopped at numerics.max_settle_steps\n",
                  result.warnings_step_cap);
+}
+
+void runOedometerScenario(const RunContext &context) {
+  runOrResumeOedometer(context, false);
+}
+
+void resumeOedometerScenario(const RunContext &context) {
+  runOrResumeOedometer(context, true);
 }
 
 } // namespace
@@ -518,7 +673,8 @@ ScenarioKind oedometerScenarioKind() {
           oedometerParams,
           runOedometerScenario,
           deriveOedometerParams,
-          analyzeOedometer};
+          analyzeOedometer,
+          resumeOedometerScenario};
 }
 
 } // namespace rc

@@ -24,6 +24,69 @@ const ScenarioKind *findScenarioKind(const std::string &name) {
   return nullptr;
 }
 
+namespace {
+
+// The kind's parameters and the run seed.
+ParamSet parameterTable(const ScenarioKind &kind) {
+  std::vector<ParamSpec> specs = kind.params();
+  specs.insert(specs.begin(), ParamSpec{"seed",
+                                        "",
+                                        "run seed: same seed, same build, same results",
+                                        std::int64_t(1),
+                                        0,
+                                        4294967295.0,
+                                        {}});
+  return ParamSet(std::move(specs));
+}
+
+std::string utcNow() {
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return stamp;
+}
+
+// Calls the kind with the manifest kept up to date: "running" now, then
+// "complete", "failed" with the error, or "interrupted".
+void runTracked(const std::string &manifest_path, nlohmann::json &manifest,
+                const std::function<void()> &work) {
+  manifest["status"] = "running";
+  writeJson(manifest_path, manifest);
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    work();
+  } catch (const RunInterrupted &stop) {
+    manifest["status"] = "interrupted";
+    manifest["interrupted"] = {
+        {"signal", stop.signal_name}, {"events", stop.events}, {"utc", utcNow()}};
+    writeJson(manifest_path, manifest);
+    throw;
+  } catch (const std::exception &error) {
+    manifest["status"] = "failed";
+    manifest["error"] = error.what();
+    writeJson(manifest_path, manifest);
+    throw;
+  }
+  manifest["wall_time_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  manifest["status"] = "complete";
+  writeJson(manifest_path, manifest);
+}
+
+nlohmann::json readManifest(const std::string &manifest_path) {
+  std::ifstream in(manifest_path);
+  if (!in) throw ScenarioError(fmt::format("{}: no manifest: not a run directory", manifest_path));
+  nlohmann::json manifest;
+  try {
+    in >> manifest;
+  } catch (const nlohmann::json::exception &e) {
+    throw ScenarioError(fmt::format("{}: not JSON: {}", manifest_path, e.what()));
+  }
+  return manifest;
+}
+
+} // namespace
+
 RunContext resolveScenario(const std::string &file, const std::vector<std::string> &overrides,
                            const std::string &out_dir) {
   const std::string kind_name = readScenarioKind(file);
@@ -34,15 +97,7 @@ RunContext resolveScenario(const std::string &file, const std::vector<std::strin
     throw ScenarioError(
         fmt::format("{}: unknown scenario kind '{}' (known:{})", file, kind_name, known));
   }
-  std::vector<ParamSpec> specs = kind->params();
-  specs.insert(specs.begin(), ParamSpec{"seed",
-                                        "",
-                                        "run seed: same seed, same build, same results",
-                                        std::int64_t(1),
-                                        0,
-                                        4294967295.0,
-                                        {}});
-  RunContext context{ParamSet(std::move(specs)), 1, file, out_dir, false};
+  RunContext context{parameterTable(*kind), 1, file, out_dir, false};
   context.params.loadFile(file, kind_name);
   for (const std::string &assignment : overrides) context.params.applyOverride(assignment);
   if (kind->derive) kind->derive(context.params);
@@ -59,41 +114,59 @@ void runScenario(const ScenarioKind &kind, const RunContext &context) {
   manifest["version"] = ROCKCREEP_VERSION;
   manifest["kind"] = kind.name;
   manifest["scenario_file"] = context.scenario_file;
+  if (!context.scenario_file.empty()) // where a resume finds it, from any directory
+    manifest["scenario_file_absolute"] = fs::absolute(context.scenario_file).string();
   manifest["seed"] = context.seed;
   manifest["parameters"] = context.params.toJson();
-  const std::time_t now = std::time(nullptr);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  manifest["started_utc"] = stamp;
-  manifest["status"] = "running";
-  writeJson(manifest_path, manifest);
+  manifest["started_utc"] = utcNow();
+  runTracked(manifest_path, manifest, [&] { kind.run(context); });
+}
 
-  const auto start = std::chrono::steady_clock::now();
-  try {
-    kind.run(context);
-  } catch (const std::exception &error) {
-    manifest["status"] = "failed";
-    manifest["error"] = error.what();
-    writeJson(manifest_path, manifest);
-    throw;
+void resumeRun(const std::string &run_dir, bool quiet) {
+  namespace fs = std::filesystem;
+  const std::string manifest_path = (fs::path(run_dir) / "manifest.json").string();
+  nlohmann::json manifest = readManifest(manifest_path);
+  const std::string status = manifest.value("status", "");
+  if (status == "complete")
+    throw ScenarioError(fmt::format("{}: the run is complete: nothing to resume", manifest_path));
+  if (status != "interrupted" && status != "running" && status != "failed")
+    throw ScenarioError(fmt::format("{}: status '{}' cannot be resumed", manifest_path, status));
+  const ScenarioKind *kind = findScenarioKind(manifest.value("kind", ""));
+  if (!kind || !kind->resume)
+    throw ScenarioError(fmt::format("{}: runs of kind '{}' cannot be resumed", manifest_path,
+                                    manifest.value("kind", "")));
+  // The values the run used, whatever its scenario file says now.
+  RunContext context{parameterTable(*kind), 1,
+                     manifest.value("scenario_file_absolute", manifest.value("scenario_file", "")),
+                     run_dir, quiet};
+  const nlohmann::json &recorded = manifest["parameters"];
+  for (const ParamSpec &spec : context.params.specs()) {
+    if (!recorded.contains(spec.key))
+      throw ScenarioError(
+          fmt::format("{}: parameter '{}' is not recorded", manifest_path, spec.key));
+    try {
+      std::visit(
+          [&](const auto &type) {
+            using Value = std::decay_t<decltype(type)>;
+            context.params.set(spec.key, recorded[spec.key].get<Value>(), manifest_path);
+          },
+          spec.value);
+    } catch (const nlohmann::json::exception &) {
+      throw ScenarioError(
+          fmt::format("{}: parameter '{}' has the wrong type", manifest_path, spec.key));
+    }
   }
-  manifest["wall_time_s"] =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  manifest["status"] = "complete";
-  writeJson(manifest_path, manifest);
+  context.seed = std::uint64_t(context.params.integer("seed"));
+  manifest.erase("error");
+  manifest.erase("interrupted");
+  manifest["resumed_utc"].push_back(utcNow());
+  runTracked(manifest_path, manifest, [&] { kind->resume(context); });
 }
 
 void analyzeRun(const std::string &run_dir, const std::vector<std::string> &overrides) {
   namespace fs = std::filesystem;
   const std::string manifest_path = (fs::path(run_dir) / "manifest.json").string();
-  std::ifstream in(manifest_path);
-  if (!in) throw ScenarioError(fmt::format("{}: no manifest: not a run directory", manifest_path));
-  nlohmann::json manifest;
-  try {
-    in >> manifest;
-  } catch (const nlohmann::json::exception &e) {
-    throw ScenarioError(fmt::format("{}: not JSON: {}", manifest_path, e.what()));
-  }
+  nlohmann::json manifest = readManifest(manifest_path);
   if (manifest.value("status", "") != "complete")
     throw ScenarioError(fmt::format("{}: the run is not complete (status '{}')", manifest_path,
                                     manifest.value("status", "")));

@@ -5,6 +5,7 @@
 #include "scenarios/params.h"
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,23 @@ struct ScenarioKind {
   /// Optional: recomputes the derived figures of a finished run from its raw
   /// outputs (run directory, its manifest), so analysis changes need no rerun.
   std::function<void(const std::string &, const nlohmann::json &)> analyze = nullptr;
+  /// Optional: continues an interrupted or killed run in context.out_dir from
+  /// its last checkpoint; the same outputs as a run that was never stopped.
+  std::function<void(const RunContext &)> resume = nullptr;
 };
+
+/// A run stopped by a signal at an event boundary, after writing a checkpoint:
+/// the manifest says "interrupted", `rockcreep resume` continues it.
+class RunInterrupted : public std::runtime_error {
+public:
+  RunInterrupted(const std::string &message, std::string signal_name, int events)
+      : std::runtime_error(message), signal_name(std::move(signal_name)), events(events) {}
+  std::string signal_name;
+  int events = 0; ///< failures done when it stopped
+};
+
+/// Exit status of `rockcreep run` and `rockcreep resume` for an interrupted run.
+constexpr int kExitInterrupted = 3;
 
 /// `rockcreep analyze`: checks the run is complete and calls its kind's analysis.
 /// Throws ScenarioError.
@@ -46,7 +63,15 @@ RunContext resolveScenario(const std::string &file, const std::vector<std::strin
 
 /// Runs: creates out_dir, writes manifest.json as "running", calls the kind,
 /// then marks the manifest "complete" with the wall time. Throws on failure
-/// (the manifest then says "failed").
+/// (the manifest then says "failed" with the error) and RunInterrupted (the
+/// manifest says "interrupted").
 void runScenario(const ScenarioKind &kind, const RunContext &context);
+
+/// `rockcreep resume RUN_DIR`: a run whose manifest says "interrupted",
+/// "running" (killed) or "failed", continued by its kind from its last
+/// checkpoint with the parameters its manifest recorded; the manifest goes
+/// back to "running", then as runScenario. Throws ScenarioError for a run
+/// that cannot resume.
+void resumeRun(const std::string &run_dir, bool quiet);
 
 } // namespace rc

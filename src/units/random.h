@@ -7,6 +7,9 @@
 #include <gsl/gsl_rng.h>
 
 #include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <string>
 
 namespace rc {
 
@@ -31,6 +34,16 @@ public:
   gsl_rng *get() { return rng_; }
   double uniform() { return gsl_rng_uniform(rng_); } ///< [0, 1)
   unsigned long below(unsigned long n) { return gsl_rng_uniform_int(rng_, n); }
+
+  /// The generator's whole state as bytes, and back (same build: checkpoints).
+  std::string state() const {
+    return {static_cast<const char *>(gsl_rng_state(rng_)), gsl_rng_size(rng_)};
+  }
+  void setState(const std::string &bytes) {
+    if (bytes.size() != gsl_rng_size(rng_))
+      throw std::runtime_error("random stream state of the wrong size");
+    std::memcpy(gsl_rng_state(rng_), bytes.data(), bytes.size());
+  }
 
 private:
   gsl_rng *rng_;

@@ -4,11 +4,11 @@
 
 #include <box2d/box2d.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <tuple>
-#include <unordered_map>
 
 namespace rc {
 
@@ -27,6 +27,42 @@ BodyRef bodyRef(b2Fixture *fixture) {
     ref.cell = int(fixture->GetUserData().pointer) - 1;
   }
   return ref;
+}
+
+// Box2D keeps two numbers a restored world needs out of reach: the world's
+// last 1/dt (it scales every warm start of the next step; a new world has 0,
+// so its first step would start cold) and a prismatic joint's accumulated
+// impulse. Explicit instantiation may name private members (C++ [temp.explicit]),
+// which gives a member pointer to each without touching Box2D.
+template <class Tag, typename Tag::type Member> struct MemberAccess {
+  friend typename Tag::type memberOf(Tag) { return Member; }
+};
+struct WorldInverseTimeStep {
+  using type = float b2World::*;
+  friend type memberOf(WorldInverseTimeStep);
+};
+template struct MemberAccess<WorldInverseTimeStep, &b2World::m_inv_dt0>;
+struct PrismaticImpulse {
+  using type = b2Vec2 b2PrismaticJoint::*;
+  friend type memberOf(PrismaticImpulse);
+};
+template struct MemberAccess<PrismaticImpulse, &b2PrismaticJoint::m_impulse>;
+
+b2PrismaticJoint *slideOf(b2Body *body) {
+  for (b2JointEdge *edge = body->GetJointList(); edge; edge = edge->next)
+    if (edge->joint->GetType() == e_prismaticJoint)
+      return static_cast<b2PrismaticJoint *>(edge->joint);
+  return nullptr;
+}
+
+BodyState bodyState(const b2Body *body) {
+  const b2Vec2 p = body->GetPosition(), v = body->GetLinearVelocity();
+  return {p.x, p.y, body->GetAngle(), v.x, v.y, body->GetAngularVelocity()};
+}
+
+void setMotion(b2Body *body, const BodyState &state) {
+  body->SetLinearVelocity(b2Vec2(state.vx, state.vy));
+  body->SetAngularVelocity(state.spin);
 }
 
 } // namespace
@@ -70,6 +106,12 @@ private:
 };
 
 World::World(const WorldDef &def) : def_(def) {
+  createBox2dWorld();
+}
+
+void World::createBox2dWorld() {
+  if (world_) world_->SetContactListener(nullptr);
+  world_.reset(); // before the recorder it calls
   world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
   setGravity(def_.gravity_m_per_s2);
   world_->SetAllowSleeping(false);     // sleeping thresholds are tuned for metres
@@ -85,7 +127,7 @@ World::~World() {
   world_->SetContactListener(nullptr);
 }
 
-b2Body *World::createFragmentBody(int fragment_id, const Pose &pose) {
+b2Body *World::createFragmentBody(int fragment_id, const b2Vec2 &position, float angle) {
   Fragment &fragment = fragments_[fragment_id];
   const Particle &particle = particles_[fragment.particle];
   const ClusterGeometry &geometry = particle.geometry;
@@ -93,8 +135,8 @@ b2Body *World::createFragmentBody(int fragment_id, const Pose &pose) {
 
   b2BodyDef body_def;
   body_def.type = b2_dynamicBody;
-  body_def.position = s.toBox2d(pose.position_m);
-  body_def.angle = float(pose.angle_rad);
+  body_def.position = position;
+  body_def.angle = angle;
   body_def.userData.pointer = uintptr_t(fragment_id + 1);
   b2Body *body = world_->CreateBody(&body_def);
 
@@ -133,42 +175,58 @@ int World::addParticle(Particle particle, const Pose &pose) {
   particles_.push_back(std::move(particle));
   fragments_.push_back(std::move(fragment));
   const int fragment_id = int(fragments_.size()) - 1;
-  fragments_[fragment_id].body = createFragmentBody(fragment_id, pose);
+  fragments_[fragment_id].body =
+      createFragmentBody(fragment_id, def_.scale.toBox2d(pose.position_m), float(pose.angle_rad));
   return particle_id;
 }
 
 int World::addBoundary(const Vec2 &centre_m, const Vec2 &half_size_m, BoundaryMotion motion,
                        double friction, double mass_kg) {
-  const Scale &s = def_.scale;
   const int id = int(boundaries_.size());
+  BoundaryState made;
+  made.centre_m = centre_m;
+  made.half_size_m = half_size_m;
+  made.motion = motion;
+  made.friction = friction;
+  made.mass_kg = mass_kg;
+  boundary_defs_.push_back(made);
+  b2Body *body = createBoundaryBody(id);
+  boundaries_.push_back(body);
+  boundary_mass_kg_.push_back(double(body->GetMass()) /
+                              def_.scale.box2d_mass_per_kg); // 0 once held
+  boundary_force_N_.push_back(0.0);
+  return id;
+}
+
+b2Body *World::createBoundaryBody(int boundary) {
+  const BoundaryState &made = boundary_defs_[boundary];
+  const Scale &s = def_.scale;
   b2BodyDef body_def;
-  body_def.type = motion == BoundaryMotion::fixed ? b2_staticBody : b2_dynamicBody;
-  body_def.position = s.toBox2d(centre_m);
+  body_def.type = made.motion == BoundaryMotion::fixed ? b2_staticBody : b2_dynamicBody;
+  body_def.position = s.toBox2d(made.centre_m);
   body_def.fixedRotation = true;
-  body_def.userData.pointer = kBoundaryTag + uintptr_t(id + 1);
+  body_def.userData.pointer = kBoundaryTag + uintptr_t(boundary + 1);
   b2Body *body = world_->CreateBody(&body_def);
 
   b2PolygonShape box;
-  box.SetAsBox(float(s.toBox2dLength(half_size_m.x())), float(s.toBox2dLength(half_size_m.y())));
+  box.SetAsBox(float(s.toBox2dLength(made.half_size_m.x())),
+               float(s.toBox2dLength(made.half_size_m.y())));
   b2FixtureDef fixture_def;
   fixture_def.shape = &box;
-  fixture_def.friction = float(friction);
+  fixture_def.friction = float(made.friction);
   const double area_box2d =
-      4.0 * s.toBox2dLength(half_size_m.x()) * s.toBox2dLength(half_size_m.y());
-  fixture_def.density =
-      motion == BoundaryMotion::fixed ? 0.0f : float(mass_kg * s.box2d_mass_per_kg / area_box2d);
+      4.0 * s.toBox2dLength(made.half_size_m.x()) * s.toBox2dLength(made.half_size_m.y());
+  fixture_def.density = made.motion == BoundaryMotion::fixed
+                            ? 0.0f
+                            : float(made.mass_kg * s.box2d_mass_per_kg / area_box2d);
   body->CreateFixture(&fixture_def);
 
-  if (motion == BoundaryMotion::force_controlled) {
-    b2PrismaticJointDef slide;
+  if (made.motion == BoundaryMotion::force_controlled) {
+    b2PrismaticJointDef slide; // through where it was made, whatever it is now
     slide.Initialize(anchor_, body, body->GetPosition(), b2Vec2(0.0f, 1.0f));
     world_->CreateJoint(&slide);
   }
-  boundaries_.push_back(body);
-  boundary_motion_.push_back(motion);
-  boundary_mass_kg_.push_back(double(body->GetMass()) / s.box2d_mass_per_kg); // 0 once held
-  boundary_force_N_.push_back(0.0);
-  return id;
+  return body;
 }
 
 void World::setBoundaryForce(int boundary, double force_y_N) {
@@ -196,7 +254,8 @@ std::vector<int> World::splitFragment(int fragment_id, const std::vector<Fragmen
     fragment.bonds = piece.bonds;
     fragments_.push_back(std::move(fragment));
     const int id = int(fragments_.size()) - 1;
-    b2Body *body = createFragmentBody(id, pose);
+    b2Body *body =
+        createFragmentBody(id, def_.scale.toBox2d(pose.position_m), float(pose.angle_rad));
     // The parent's rigid velocity field, evaluated at the piece's centre.
     body->SetLinearVelocity(velocity + b2Cross(spin, body->GetWorldCenter() - old_centre));
     body->SetAngularVelocity(spin);
@@ -284,21 +343,54 @@ void World::updateContacts() {
   readContactList();
 }
 
-std::size_t World::ImpulseKeyHash::operator()(const ImpulseKey &k) const {
-  return std::hash<const void *>()(std::get<0>(k)) * 31 +
-         std::hash<const void *>()(std::get<1>(k)) * 7 + std::get<2>(k);
+std::int64_t World::fixtureId(const b2Fixture *fixture) {
+  const BodyRef ref = bodyRef(const_cast<b2Fixture *>(fixture));
+  return ref.fragment >= 0 ? std::int64_t(ref.fragment) * 65536 + ref.cell
+                           : -(1 + std::int64_t(ref.boundary));
+}
+
+namespace {
+// A contact's fixtures with the lower id first, and its feature key in that
+// order (a restored world may make the pair the other way round).
+std::tuple<std::int64_t, std::int64_t, std::uint32_t> impulseKey(const b2Contact *contact,
+                                                                 b2ContactID id) {
+  std::int64_t a = World::fixtureId(contact->GetFixtureA()),
+               b = World::fixtureId(contact->GetFixtureB());
+  if (a > b) {
+    std::swap(a, b);
+    std::swap(id.cf.indexA, id.cf.indexB);
+    std::swap(id.cf.typeA, id.cf.typeB);
+  }
+  return {a, b, id.key};
+}
+} // namespace
+
+void World::saveImpulses() {
+  for (b2Contact *c = world_->GetContactList(); c; c = c->GetNext()) {
+    const b2Manifold *m = c->GetManifold();
+    for (int i = 0; i < m->pointCount; ++i)
+      saved_impulses_[impulseKey(c, m->points[i].id)] = {m->points[i].normalImpulse,
+                                                         m->points[i].tangentImpulse};
+  }
+}
+
+void World::loadImpulses() {
+  for (b2Contact *c = world_->GetContactList(); c; c = c->GetNext()) {
+    b2Manifold *m = c->GetManifold();
+    for (int i = 0; i < m->pointCount; ++i) {
+      auto it = saved_impulses_.find(impulseKey(c, m->points[i].id));
+      if (it == saved_impulses_.end()) continue;
+      m->points[i].normalImpulse = it->second.first;
+      m->points[i].tangentImpulse = it->second.second;
+    }
+  }
 }
 
 void World::hold(const std::vector<char> &held_fragment, const std::vector<char> &held_boundary) {
   // SetType destroys a body's contacts, and contacts between two held bodies
-  // do not exist at all: their impulses are kept here (held bodies do not
-  // move, so they stay valid) and given back when Box2D recreates them.
-  for (b2Contact *c = world_->GetContactList(); c; c = c->GetNext()) {
-    const b2Manifold *m = c->GetManifold();
-    for (int i = 0; i < m->pointCount; ++i)
-      held_impulses_[{c->GetFixtureA(), c->GetFixtureB(), m->points[i].id.key}] = {
-          m->points[i].normalImpulse, m->points[i].tangentImpulse};
-  }
+  // do not exist at all: their impulses are kept (held bodies do not move, so
+  // they stay valid) and given back when Box2D recreates them.
+  saveImpulses();
   bool changed = false, any_held = false;
   auto setType = [&](b2Body *body, bool held) {
     any_held |= held;
@@ -315,17 +407,88 @@ void World::hold(const std::vector<char> &held_fragment, const std::vector<char>
       setType(boundaries_[i], i < int(held_boundary.size()) && held_boundary[i]);
   if (changed) {
     collideNow();
-    for (b2Contact *c = world_->GetContactList(); c; c = c->GetNext()) {
-      b2Manifold *m = c->GetManifold();
-      for (int i = 0; i < m->pointCount; ++i) {
-        auto it = held_impulses_.find({c->GetFixtureA(), c->GetFixtureB(), m->points[i].id.key});
-        if (it == held_impulses_.end()) continue;
-        m->points[i].normalImpulse = it->second.first;
-        m->points[i].tangentImpulse = it->second.second;
-      }
+    loadImpulses();
+  }
+  if (!any_held) saved_impulses_.clear(); // everything is back: no contact is missing
+}
+
+WorldState World::state() const {
+  WorldState state;
+  state.def = def_;
+  state.particles = particles_;
+  state.fragments = fragments_;
+  state.bodies.resize(fragments_.size());
+  for (std::size_t i = 0; i < fragments_.size(); ++i) {
+    state.fragments[i].body = nullptr;
+    if (!fragments_[i].alive) continue;
+    if (fragments_[i].body->GetType() != b2_dynamicBody)
+      throw std::logic_error("World::state with fragments held");
+    state.bodies[i] = bodyState(fragments_[i].body);
+  }
+  for (std::size_t i = 0; i < boundaries_.size(); ++i) {
+    if (boundaryIsHeld(int(i))) throw std::logic_error("World::state with a boundary held");
+    BoundaryState boundary = boundary_defs_[i];
+    boundary.force_y_N = boundary_force_N_[i];
+    boundary.body = bodyState(boundaries_[i]);
+    if (b2PrismaticJoint *slide = slideOf(boundaries_[i])) {
+      const b2Vec2 impulse = slide->*memberOf(PrismaticImpulse{});
+      boundary.slide_impulse[0] = impulse.x;
+      boundary.slide_impulse[1] = impulse.y;
+    }
+    state.boundaries.push_back(boundary);
+  }
+  for (b2Contact *c = world_->GetContactList(); c; c = c->GetNext()) {
+    const b2Manifold *m = c->GetManifold();
+    for (int i = 0; i < m->pointCount; ++i) {
+      const auto [a, b, feature] = impulseKey(c, m->points[i].id);
+      state.impulses.push_back(
+          {a, b, feature, m->points[i].normalImpulse, m->points[i].tangentImpulse});
     }
   }
-  if (!any_held) held_impulses_.clear(); // everything is back: no contact is missing
+  std::sort(state.impulses.begin(), state.impulses.end(),
+            [](const ImpulseRecord &x, const ImpulseRecord &y) {
+              return std::tie(x.fixture_a, x.fixture_b, x.feature) <
+                     std::tie(y.fixture_a, y.fixture_b, y.feature);
+            });
+  state.contacts = contacts_;
+  state.inverse_time_step_before = world_.get()->*memberOf(WorldInverseTimeStep{});
+  return state;
+}
+
+void World::restore(const WorldState &state) {
+  def_ = state.def;
+  particles_ = state.particles;
+  fragments_ = state.fragments;
+  boundary_defs_ = state.boundaries;
+  boundaries_.clear();
+  boundary_force_N_.clear();
+  boundary_mass_kg_.clear();
+  createBox2dWorld();
+  for (std::size_t i = 0; i < fragments_.size(); ++i) {
+    if (!fragments_[i].alive) continue;
+    const BodyState &b = state.bodies.at(i);
+    fragments_[i].body = createFragmentBody(int(i), b2Vec2(b.x, b.y), b.angle);
+    setMotion(fragments_[i].body, b);
+  }
+  for (std::size_t i = 0; i < boundary_defs_.size(); ++i) {
+    const BoundaryState &made = boundary_defs_[i];
+    b2Body *body = createBoundaryBody(int(i));
+    body->SetTransform(b2Vec2(made.body.x, made.body.y), made.body.angle);
+    setMotion(body, made.body);
+    if (b2PrismaticJoint *slide = slideOf(body))
+      slide->*memberOf(PrismaticImpulse{}) = b2Vec2(made.slide_impulse[0], made.slide_impulse[1]);
+    boundaries_.push_back(body);
+    boundary_mass_kg_.push_back(double(body->GetMass()) / def_.scale.box2d_mass_per_kg);
+    boundary_force_N_.push_back(made.force_y_N);
+  }
+  world_.get()->*memberOf(WorldInverseTimeStep{}) = state.inverse_time_step_before;
+  collideNow();
+  saved_impulses_.clear();
+  for (const ImpulseRecord &r : state.impulses)
+    saved_impulses_[{r.fixture_a, r.fixture_b, r.feature}] = {r.normal, r.tangent};
+  loadImpulses();
+  saved_impulses_.clear();
+  contacts_ = state.contacts;
 }
 
 bool World::isHeld(int fragment) const {
@@ -360,7 +523,7 @@ double World::fragmentMass_kg(int fragment) const {
 }
 
 bool World::boundaryIsForceControlled(int boundary) const {
-  return boundary_motion_.at(boundary) == BoundaryMotion::force_controlled;
+  return boundary_defs_.at(boundary).motion == BoundaryMotion::force_controlled;
 }
 
 double World::boundaryMass_kg(int boundary) const {

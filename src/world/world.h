@@ -8,9 +8,9 @@
 #include "units/scale.h"
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <tuple>
-#include <unordered_map>
 #include <vector>
 
 class b2World;
@@ -65,6 +65,48 @@ struct Fragment {
 
 enum class BoundaryMotion { fixed, force_controlled };
 
+/// Box2D's own numbers of one body (its units, not SI): enough to make it again
+/// bit for bit.
+struct BodyState {
+  float x = 0.0f, y = 0.0f;   ///< body origin
+  float angle = 0.0f;         ///< rad
+  float vx = 0.0f, vy = 0.0f; ///< centre-of-mass velocity
+  float spin = 0.0f;          ///< angular velocity
+};
+
+/// A boundary as it was made, and its motion now.
+struct BoundaryState {
+  Vec2 centre_m = Vec2::Zero(); ///< where it was made (the slide of a force-controlled one)
+  Vec2 half_size_m = Vec2::Zero();
+  BoundaryMotion motion = BoundaryMotion::fixed;
+  double friction = 0.0;
+  double mass_kg = 0.0; ///< as asked for when it was made
+  double force_y_N = 0.0;
+  BodyState body;
+  float slide_impulse[2] = {0.0f, 0.0f}; ///< warm start of its prismatic joint (Box2D units)
+};
+
+/// The warm-start impulses of one manifold point: the two fixtures (lower id
+/// first, see World::fixtureId) and Box2D's feature key in that order.
+struct ImpulseRecord {
+  std::int64_t fixture_a = 0, fixture_b = 0;
+  std::uint32_t feature = 0;
+  float normal = 0.0f, tangent = 0.0f;
+};
+
+/// Everything a World is, as plain data: what a checkpoint holds, and what
+/// World::restore makes a world from.
+struct WorldState {
+  WorldDef def;
+  std::vector<Particle> particles;
+  std::vector<Fragment> fragments; ///< body pointers null
+  std::vector<BodyState> bodies;   ///< per fragment (dead ones: zero)
+  std::vector<BoundaryState> boundaries;
+  std::vector<ImpulseRecord> impulses;   ///< every manifold point, sorted by key
+  std::vector<ContactPoint> contacts;    ///< contacts() when the state was taken
+  float inverse_time_step_before = 0.0f; ///< Box2D's 1/dt of the last step: scales warm starts
+};
+
 /// Position and angle of a fragment (particle frame -> world frame).
 struct Pose {
   Vec2 position_m;
@@ -118,6 +160,22 @@ public:
   bool isHeld(int fragment) const;
   bool boundaryIsHeld(int boundary) const;
 
+  /// The world as plain data. Nothing may be held.
+  WorldState state() const;
+  /// Replaces the whole world (Box2D's included) by one made from a state, in
+  /// a canonical order: the alive fragments by id (cells in order), then the
+  /// boundaries by id; contacts found at once and given the state's warm-start
+  /// impulses, and Box2D's last 1/dt, so the next step warm-starts as it would
+  /// have. Two worlds restored from equal states step identically, bit for
+  /// bit. A restored world does not step exactly as the world the state came
+  /// from: Box2D's contact order and broadphase tree depend on its history.
+  void restore(const WorldState &state);
+  /// restore(state()): the world made again from what it is now.
+  void rebuild() { restore(state()); }
+  /// Id of a fixture, stable across restores: fragment * 65536 + cell, or
+  /// -(1 + boundary) for a boundary.
+  static std::int64_t fixtureId(const b2Fixture *fixture);
+
   const std::vector<Fragment> &fragments() const { return fragments_; }
   std::vector<int> aliveFragments() const;
   const Particle &particle(int id) const { return particles_[id]; }
@@ -137,8 +195,14 @@ public:
   const WorldDef &def() const { return def_; }
 
 private:
-  b2Body *createFragmentBody(int fragment, const Pose &pose);
+  void createBox2dWorld();
+  b2Body *createFragmentBody(int fragment, const b2Vec2 &position, float angle);
+  b2Body *createBoundaryBody(int boundary);
   void collideNow();
+  /// Every manifold point's impulses into the map (by fixture ids and feature).
+  void saveImpulses();
+  /// The map's impulses into the manifold points it has.
+  void loadImpulses();
   void readContactList();
   class ContactRecorder;
 
@@ -148,17 +212,15 @@ private:
   std::vector<Particle> particles_;
   std::vector<Fragment> fragments_;
   std::vector<b2Body *> boundaries_;
+  std::vector<BoundaryState> boundary_defs_; ///< as made (motion and forces not kept up to date)
   std::vector<double> boundary_force_N_;
-  std::vector<BoundaryMotion> boundary_motion_;
   std::vector<double> boundary_mass_kg_;
   b2Body *anchor_ = nullptr; ///< static body the force-controlled boundaries slide on
   std::vector<ContactPoint> contacts_;
-  /// Warm-start impulses of contacts that hold() destroyed, by fixture pair and feature.
-  using ImpulseKey = std::tuple<const b2Fixture *, const b2Fixture *, std::uint32_t>;
-  struct ImpulseKeyHash {
-    std::size_t operator()(const ImpulseKey &k) const;
-  };
-  std::unordered_map<ImpulseKey, std::pair<float, float>, ImpulseKeyHash> held_impulses_;
+  /// Warm-start impulses of contacts that hold() or restore() destroyed, by
+  /// fixture ids (lower first) and feature.
+  using ImpulseKey = std::tuple<std::int64_t, std::int64_t, std::uint32_t>;
+  std::map<ImpulseKey, std::pair<float, float>> saved_impulses_;
 };
 
 /// Net force that fragments exert on a boundary through the given contacts, N per m.

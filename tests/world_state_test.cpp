@@ -1,0 +1,131 @@
+#include "world/world.h"
+#include "world/world_serialize.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+using namespace rc;
+
+namespace {
+
+// Three 37-cell clusters (D = 18 mm) in a box under a force-controlled platen,
+// gravity on: contacts between fragments, with walls and with the platen.
+struct BoxScene {
+  static constexpr double kDiameter_m = 0.018;
+  static constexpr double kForce_N = 2e4; // platen load, N per m
+  std::unique_ptr<World> world;
+  int platen = -1;
+
+  BoxScene() {
+    WorldDef def;
+    def.gravity_m_per_s2 = Vec2(0.0, -9.81);
+    def.time_step_s = 2e-5;
+    def.linear_damping_per_s = def.angular_damping_per_s = 0.05 / def.time_step_s;
+    world = std::make_unique<World>(def);
+    for (int i = 0; i < 3; ++i) {
+      Particle particle;
+      particle.geometry = makeCluster("c", kDiameter_m);
+      particle.bond_intact.assign(particle.geometry.bonds.size(), 1);
+      particle.crack_half_length_m.assign(particle.geometry.bonds.size(), 1e-4 * (i + 1));
+      world->addParticle(particle, Pose{Vec2(0.011 + 0.019 * (i % 2), 0.011 + 0.017 * i), 0.3 * i});
+    }
+    world->addBoundary({-0.005, 0.05}, {0.005, 0.05}, BoundaryMotion::fixed, 0.0);
+    world->addBoundary({0.045, 0.05}, {0.005, 0.05}, BoundaryMotion::fixed, 0.0);
+    world->addBoundary({0.02, -0.005}, {0.03, 0.005}, BoundaryMotion::fixed, 0.0);
+    platen = world->addBoundary({0.02, 0.075}, {0.0195, 0.005}, BoundaryMotion::force_controlled,
+                                0.0, 0.01);
+    world->setBoundaryForce(platen, -(kForce_N - world->boundaryMass_kg(platen) * 9.81));
+  }
+  void steps(int n) {
+    for (int i = 0; i < n; ++i) world->step();
+  }
+};
+
+std::string bytesOf(const WorldState &state) {
+  StateWriter out;
+  out(state);
+  return out.bytes();
+}
+
+WorldState stateOf(const std::string &bytes) {
+  StateReader in(bytes, "test state");
+  WorldState state;
+  in(state);
+  EXPECT_TRUE(in.atEnd());
+  return state;
+}
+
+double platenForce_N(const World &world, int platen) {
+  return boundaryContactForce_N(world.contacts(), platen).y();
+}
+
+} // namespace
+
+TEST(WorldState, WritesAndReadsBackBitForBit) {
+  BoxScene scene;
+  scene.steps(3000);
+  const WorldState state = scene.world->state();
+  ASSERT_FALSE(state.impulses.empty());
+  ASSERT_FALSE(state.contacts.empty());
+  const std::string bytes = bytesOf(state);
+  const WorldState back = stateOf(bytes);
+  EXPECT_EQ(bytesOf(back), bytes);
+  ASSERT_EQ(back.bodies.size(), state.bodies.size());
+  for (std::size_t i = 0; i < state.bodies.size(); ++i)
+    EXPECT_EQ(std::memcmp(&back.bodies[i], &state.bodies[i], sizeof(BodyState)), 0) << i;
+  ASSERT_EQ(back.impulses.size(), state.impulses.size());
+  for (std::size_t i = 0; i < state.impulses.size(); ++i) {
+    EXPECT_EQ(back.impulses[i].fixture_a, state.impulses[i].fixture_a);
+    EXPECT_EQ(back.impulses[i].normal, state.impulses[i].normal);
+  }
+  EXPECT_EQ(back.contacts.back().normal_force_N, state.contacts.back().normal_force_N);
+  EXPECT_EQ(back.particles[2].crack_half_length_m, state.particles[2].crack_half_length_m);
+  EXPECT_EQ(back.inverse_time_step_before, state.inverse_time_step_before);
+  EXPECT_GT(state.inverse_time_step_before, 0.0f);
+  // A cut state does not read.
+  EXPECT_THROW(stateOf(bytes.substr(0, bytes.size() - 3)), std::runtime_error);
+}
+
+TEST(WorldState, WorldsRestoredFromOneStateStepIdentically) {
+  BoxScene scene;
+  scene.steps(2000);
+  const std::string bytes = bytesOf(scene.world->state());
+  World a(scene.world->def()), b(scene.world->def());
+  a.restore(stateOf(bytes));
+  b.restore(stateOf(bytes));
+  for (int i = 0; i < 500; ++i) {
+    a.step();
+    b.step();
+  }
+  EXPECT_EQ(bytesOf(a.state()), bytesOf(b.state()));
+  // Rebuilding in place is a restore too.
+  scene.world->rebuild();
+  scene.steps(500);
+  EXPECT_EQ(bytesOf(scene.world->state()), bytesOf(a.state()));
+}
+
+TEST(WorldState, RestoredWorldKeepsItsWarmStart) {
+  // Box2D scales every warm-start impulse by its last 1/dt: a restored world
+  // whose first step started cold would carry a fraction of the load.
+  BoxScene scene;
+  scene.steps(3000);
+  const WorldState state = scene.world->state();
+  scene.world->step();
+  const double carried_N = platenForce_N(*scene.world, scene.platen);
+  ASSERT_NEAR(carried_N, BoxScene::kForce_N, 0.02 * BoxScene::kForce_N);
+  World restored(state.def);
+  restored.restore(state);
+  restored.step();
+  const double warm_error_N = std::abs(platenForce_N(restored, scene.platen) - carried_N);
+  WorldState cold = state;
+  cold.inverse_time_step_before = 0.0f;
+  World cold_world(state.def);
+  cold_world.restore(cold);
+  cold_world.step();
+  const double cold_error_N = std::abs(platenForce_N(cold_world, scene.platen) - carried_N);
+  EXPECT_LT(warm_error_N, 1e-3 * carried_N);
+  EXPECT_LT(20.0 * warm_error_N, cold_error_N) << warm_error_N << " N against " << cold_error_N;
+}
