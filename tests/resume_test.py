@@ -106,6 +106,9 @@ def main():
         process = start(stopped, "--set", "checkpoint.every_failures=0",
                         "--set", "checkpoint.every_minutes=0")
         wait_for_rows(process, stopped / "events.csv", at)
+        if subprocess.run([BINARY, "resume", str(stopped), "--quiet"],
+                          stderr=subprocess.DEVNULL).returncode != 2:
+            sys.exit("FAIL: resume of a run that is still going should exit 2")
         process.send_signal(signal.SIGTERM)
         status = process.wait()
         if status != EXIT_INTERRUPTED:

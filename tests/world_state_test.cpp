@@ -101,8 +101,8 @@ TEST(WorldState, WorldsRestoredFromOneStateStepIdentically) {
     b.step();
   }
   EXPECT_EQ(bytesOf(a.state()), bytesOf(b.state()));
-  // Rebuilding in place is a restore too.
-  scene.world->rebuild();
+  // Made again in place from its own state: the same world again.
+  scene.world->restore(stateOf(bytes));
   scene.steps(500);
   EXPECT_EQ(bytesOf(scene.world->state()), bytesOf(a.state()));
 }

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 namespace rc {
 
@@ -142,6 +143,7 @@ private:
   int snapshots_written_ = 0;
   std::size_t failures_streamed_ = 0; ///< failure rows given to OedometerHooks::rows
   OedometerHooks hooks_;
+  std::optional<WorldState> resumed_state_; ///< the checkpoint's, until the first boundary
   Phase phase_ = Phase::instantaneous;
   double time_s_ = 0.0;                 ///< creep time
   std::vector<CrackEvaluation> cracks_; ///< the cracks at the current equilibrium
@@ -152,8 +154,9 @@ constexpr char kStateMagic[] = "rockcreep oedometer state 1";
 template <class A> void OedometerTest::fields(A &a) {
   a(result_, top_, top_half_thickness_m_, bottom_surface_y_m_, applied_force_N_, min_cell_radius_m_,
     creep_time_step_s_, drawn_half_length_m_, bond_offset_, next_snapshot_events_, patterns_seen_,
-    last_contacts_, last_cracks_, bonds_broken_, snapshots_written_, failures_streamed_, phase_,
-    time_s_, cracks_);
+    last_contacts_, bonds_broken_, snapshots_written_, failures_streamed_, phase_, time_s_,
+    cracks_);
+  last_cracks_ = cracks_; // at a boundary evaluate() has set both: stored once
 }
 
 void OedometerTest::build() {
@@ -524,19 +527,30 @@ OedometerResult OedometerTest::resume(const std::string &state, const std::strin
   pvd_.setDatasets(std::move(datasets));
   world_ = std::make_unique<World>(world.def);
   world_->restore(world);
+  resumed_state_ = std::move(world);
   makeRelaxers();
   return continueRun(vtk_dir);
 }
 
 bool OedometerTest::eventBoundary() {
-  // Always, checkpoint or not: a state at any boundary then continues exactly.
+  // The world is made again from its plain state at every boundary,
+  // checkpoint or not, and a checkpoint holds that state: a resumed run makes
+  // the same world from the same state. A resumed run's first boundary is
+  // the checkpoint's own, its world just made from it.
   const auto start = Clock::now();
-  world_->rebuild();
+  WorldState state;
+  if (resumed_state_) {
+    state = std::move(*resumed_state_);
+    resumed_state_.reset();
+  } else {
+    state = world_->state();
+    world_->restore(state);
+  }
   result_.time_rebuild_s += secondsSince(start);
   if (!hooks_.boundary) return false;
-  return hooks_.boundary([this] {
+  return hooks_.boundary([&] {
     StateWriter out;
-    out(std::string(kStateMagic), world_->state(), rng_.state(), pvd_.datasets());
+    out(std::string(kStateMagic), state, rng_.state(), pvd_.datasets());
     fields(out);
     return out.bytes();
   });

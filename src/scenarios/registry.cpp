@@ -11,6 +11,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 namespace rc {
 
 const std::vector<ScenarioKind> &scenarioKinds() {
@@ -73,6 +77,29 @@ void runTracked(const std::string &manifest_path, nlohmann::json &manifest,
   writeJson(manifest_path, manifest);
 }
 
+// Held while a process runs or resumes a run directory (released by the
+// system when the process ends, however it ends): a resume cannot start on a
+// run that is still going, whatever its manifest says.
+class RunLock {
+public:
+  explicit RunLock(const std::string &run_dir) {
+    const std::string path = (std::filesystem::path(run_dir) / "run.lock").string();
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error(fmt::format("cannot open '{}'", path));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw ScenarioError(
+          fmt::format("{}: another rockcreep process is running this run directory", run_dir));
+    }
+  }
+  ~RunLock() { ::close(fd_); }
+  RunLock(const RunLock &) = delete;
+  RunLock &operator=(const RunLock &) = delete;
+
+private:
+  int fd_ = -1;
+};
+
 nlohmann::json readManifest(const std::string &manifest_path) {
   std::ifstream in(manifest_path);
   if (!in) throw ScenarioError(fmt::format("{}: no manifest: not a run directory", manifest_path));
@@ -119,6 +146,7 @@ void runScenario(const ScenarioKind &kind, const RunContext &context) {
   manifest["seed"] = context.seed;
   manifest["parameters"] = context.params.toJson();
   manifest["started_utc"] = utcNow();
+  const RunLock lock(context.out_dir);
   runTracked(manifest_path, manifest, [&] { kind.run(context); });
 }
 
@@ -126,6 +154,7 @@ void resumeRun(const std::string &run_dir, bool quiet) {
   namespace fs = std::filesystem;
   const std::string manifest_path = (fs::path(run_dir) / "manifest.json").string();
   nlohmann::json manifest = readManifest(manifest_path);
+  const RunLock lock(run_dir);
   const std::string status = manifest.value("status", "");
   if (status == "complete")
     throw ScenarioError(fmt::format("{}: the run is complete: nothing to resume", manifest_path));

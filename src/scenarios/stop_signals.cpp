@@ -2,6 +2,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <unistd.h>
 
 namespace rc {
 
@@ -13,6 +14,9 @@ struct sigaction g_previous[3];
 
 extern "C" void onStopSignal(int signal) {
   if (g_received == 0) g_received = signal;
+  constexpr char kMessage[] = "\nrockcreep: stopping at the next event boundary with a checkpoint "
+                              "(the same signal again stops at once)\n";
+  [[maybe_unused]] const ssize_t written = ::write(2, kMessage, sizeof kMessage - 1); // async-safe
 }
 
 } // namespace

@@ -170,8 +170,6 @@ public:
   /// bit. A restored world does not step exactly as the world the state came
   /// from: Box2D's contact order and broadphase tree depend on its history.
   void restore(const WorldState &state);
-  /// restore(state()): the world made again from what it is now.
-  void rebuild() { restore(state()); }
   /// Id of a fixture, stable across restores: fragment * 65536 + cell, or
   /// -(1 + boundary) for a boundary.
   static std::int64_t fixtureId(const b2Fixture *fixture);
