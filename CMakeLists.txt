@@ -92,6 +92,7 @@ if(ROCKCREEP_BUILD_TESTS)
     tests/psd_test.cpp
     tests/welded_cluster_test.cpp
     tests/relaxation_test.cpp
+    tests/input_safety_test.cpp
   )
   target_link_libraries(rockcreep_tests PRIVATE rockcreep::engine GTest::gtest_main)
   target_compile_definitions(rockcreep_tests PRIVATE

@@ -148,7 +148,8 @@ int main(int argc, char **argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError &error) {
-    return app.exit(error);
+    // --help and --version exit 0; every command-line error exits 2, as bad input does.
+    return app.exit(error) == 0 ? 0 : 2;
   }
 
   if (app.got_subcommand("list")) {

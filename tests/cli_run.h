@@ -1,0 +1,62 @@
+// Test helpers: run the rockcreep program (ROCKCREEP_CLI) and see its exit
+// status and what it printed on stderr.
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+namespace rc::test {
+
+/// Exit status and stderr of one run of the program.
+struct CliOutcome {
+  int status = -1;
+  std::string stderr_text;
+};
+
+/// Runs `rockcreep ARGUMENTS` (a shell command line), stdout discarded.
+inline CliOutcome runCliCapture(const std::string &arguments) {
+  const std::string command = std::string(ROCKCREEP_CLI) + " " + arguments + " 2>&1 >/dev/null";
+  CliOutcome outcome;
+  FILE *pipe = popen(command.c_str(), "r");
+  if (!pipe) return outcome;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
+    outcome.stderr_text.append(buffer, n);
+  const int status = pclose(pipe);
+  outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return outcome;
+}
+
+/// A file's whole content ("" if it cannot be read).
+inline std::string slurpFile(const std::filesystem::path &path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Writes text to path (creating its directory).
+inline void writeTextFile(const std::filesystem::path &path, const std::string &text) {
+  std::filesystem::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+/// A fresh, empty directory under the system temporary directory.
+inline std::filesystem::path freshTempDir(const std::string &name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+/// A shipped file of the source tree, e.g. "scenarios/oedometer_small.toml".
+inline std::string sourceFile(const std::string &relative) {
+  return std::string(ROCKCREEP_SOURCE_DIR) + "/" + relative;
+}
+
+} // namespace rc::test
