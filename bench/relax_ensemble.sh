@@ -22,6 +22,6 @@ for stress in $stresses; do
 done
 export ROCKCREEP="${ROCKCREEP:-./build/rockcreep}"
 printf '%s\n' "${jobs[@]}" | xargs -P "${JOBS:-2}" -L 1 bash -c \
-  '"${ROCKCREEP:-./build/rockcreep}" run scenarios/oedometer_small.toml --out "$3" --seed "$2" \
+  '"${ROCKCREEP:-./build/rockcreep}" run scenarios/oedometer_small.toml --out "$3" --force --seed "$2" \
      --set test.stress_Pa="$1" --set numerics.profile="$0" --set output.vtk=false \
      --set output.tables=false 2> "$3.log" || echo "failed: $3"'

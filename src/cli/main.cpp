@@ -110,11 +110,15 @@ int main(int argc, char **argv) {
   long long seed = -1;
   bool quiet = false;
   run->add_option("scenario", scenario_file, "scenario TOML file")->required();
-  run->add_option("--out", out_dir, "run directory (created)")->required();
+  run->add_option("--out", out_dir,
+                  "run directory (created; an existing one is refused without --force)")
+      ->required();
   run->add_option("--set", overrides, "override a parameter: key=value (repeatable)");
   run->add_option("--seed", seed, "run seed (overrides the file's seed)")
       ->check(CLI::Range(0LL, 4294967295LL));
   run->add_flag("--quiet", quiet, "no progress on stderr");
+  bool force = false;
+  run->add_flag("--force", force, "empty an existing run directory and run again");
 
   app.add_subcommand("list", "list scenario kinds and shipped scenario files");
   CLI::App *analyze =
@@ -168,6 +172,7 @@ int main(int argc, char **argv) {
     if (seed >= 0) overrides.push_back(fmt::format("seed={}", seed));
     rc::RunContext context = rc::resolveScenario(scenario_file, overrides, out_dir);
     context.quiet = quiet;
+    context.force = force;
     const rc::ScenarioKind *kind = rc::findScenarioKind(rc::readScenarioKind(scenario_file));
     rc::runScenario(*kind, context);
     if (!quiet) std::fprintf(stderr, "rockcreep: run complete in %s\n", out_dir.c_str());

@@ -1,6 +1,7 @@
 #include "scenarios/registry.h"
 
 #include "record/files.h"
+#include "scenarios/common_params.h"
 #include "scenarios/crush_scenario.h"
 #include "scenarios/oedometer_scenario.h"
 
@@ -50,9 +51,73 @@ RunContext resolveScenario(const std::string &file, const std::vector<std::strin
   return context;
 }
 
+namespace {
+
+// Whether path lies inside dir (both made absolute and normal first).
+bool isInside(const std::filesystem::path &path, const std::filesystem::path &dir) {
+  namespace fs = std::filesystem;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path));
+  const fs::path d = fs::weakly_canonical(fs::absolute(dir));
+  auto pi = p.begin();
+  for (auto di = d.begin(); di != d.end(); ++di, ++pi)
+    if (pi == p.end() || *pi != *di) return false;
+  return true;
+}
+
+// A directory a rockcreep run wrote: its manifest.json names the program.
+bool isRunDirectory(const std::filesystem::path &dir) {
+  std::ifstream in(dir / "manifest.json");
+  if (!in) return false;
+  const nlohmann::json manifest = nlohmann::json::parse(in, nullptr, false);
+  return manifest.is_object() && manifest.value("program", "") == "rockcreep";
+}
+
+} // namespace
+
+void prepareRunDirectory(const RunContext &context) {
+  namespace fs = std::filesystem;
+  const std::string &out = context.out_dir;
+  if (out.empty()) throw ScenarioError("--out: an empty directory name");
+  std::error_code error;
+  const fs::path absolute = fs::weakly_canonical(fs::absolute(out), error);
+  if (!error && absolute == absolute.root_path())
+    throw ScenarioError(fmt::format("--out {}: the filesystem root is not a run directory", out));
+  const fs::file_status status = fs::status(out, error);
+  if (fs::exists(status) && !fs::is_directory(status))
+    throw ScenarioError(fmt::format("--out {}: exists and is not a directory", out));
+  if (!fs::exists(status)) {
+    fs::create_directories(out, error);
+    if (error)
+      throw ScenarioError(
+          fmt::format("--out {}: cannot create the directory: {}", out, error.message()));
+    return;
+  }
+  if (fs::is_empty(out, error) && !error) return;
+  if (!context.force)
+    throw ScenarioError(fmt::format(
+        "--out {}: the directory exists and is not empty{}; give another --out, or --force to "
+        "empty it and run again",
+        out, isRunDirectory(out) ? " (it holds a run)" : ""));
+  if (!isRunDirectory(out))
+    throw ScenarioError(fmt::format("--out {}: not a run directory (no rockcreep manifest.json): "
+                                    "--force empties only run directories",
+                                    out));
+  // Emptying must not delete what this run is about to read.
+  std::vector<std::string> inputs = {context.scenario_file};
+  for (const ParamSpec &spec : context.params.specs())
+    if (const auto *text = std::get_if<std::string>(&spec.value); text && !text->empty())
+      inputs.push_back(resolveScenarioPath(context.scenario_file, *text));
+  for (const std::string &input : inputs)
+    if (!input.empty() && fs::is_regular_file(input, error) && isInside(input, out))
+      throw ScenarioError(fmt::format("--out {} --force: would delete the input file {} "
+                                      "(copy it out of the run directory first)",
+                                      out, input));
+  for (const fs::directory_entry &entry : fs::directory_iterator(out)) fs::remove_all(entry.path());
+}
+
 void runScenario(const ScenarioKind &kind, const RunContext &context) {
   namespace fs = std::filesystem;
-  fs::create_directories(context.out_dir);
+  prepareRunDirectory(context);
   const std::string manifest_path = (fs::path(context.out_dir) / "manifest.json").string();
   nlohmann::json manifest;
   manifest["program"] = "rockcreep";

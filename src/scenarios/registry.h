@@ -17,6 +17,7 @@ struct RunContext {
   std::string scenario_file; ///< empty when run from defaults
   std::string out_dir;
   bool quiet = false;
+  bool force = false; ///< an existing run directory is emptied and run again (`--force`)
 };
 
 struct ScenarioKind {
@@ -44,7 +45,14 @@ const ScenarioKind *findScenarioKind(const std::string &name);
 RunContext resolveScenario(const std::string &file, const std::vector<std::string> &overrides,
                            const std::string &out_dir);
 
-/// Runs: creates out_dir, writes manifest.json as "running", calls the kind,
+/// Makes context.out_dir ready for a new run: created if absent, used if empty.
+/// Refused (ScenarioError naming the directory): the filesystem root, a path
+/// that is not a directory, and an existing non-empty directory unless
+/// context.force; force empties it first, but only a run directory (it holds
+/// a rockcreep manifest.json) that holds none of the run's input files.
+void prepareRunDirectory(const RunContext &context);
+
+/// Runs: prepareRunDirectory, writes manifest.json as "running", calls the kind,
 /// then marks the manifest "complete" with the wall time. Throws on failure
 /// (the manifest then says "failed").
 void runScenario(const ScenarioKind &kind, const RunContext &context);
