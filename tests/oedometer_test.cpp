@@ -210,3 +210,16 @@ TEST(Oedometer, DiskCellVariantRunsTheSameScenario) {
     }
   }
 }
+
+TEST(Oedometer, PlatenStressIsTheAppliedStressAtALightLoad) {
+  // The servo applies stress x W less the platen's weight, so the contacts
+  // carry stress x W: the reported stress is the applied one, within the
+  // equilibrium's force tolerance, even where the platen's weight (about
+  // 0.6 kPa here) is most of the load. It read stress minus the weight once.
+  const OedometerDef def = tinySpecimen({"test.stress_Pa=2e3", "test.max_events=2"});
+  const OedometerResult r = runOedometer(def, 1);
+  ASSERT_FALSE(r.creep.empty());
+  for (const CreepRow &row : r.creep)
+    EXPECT_NEAR(row.platen_stress_Pa, def.stress_Pa, 2 * def.relax.force_tolerance * def.stress_Pa)
+        << row.kind;
+}

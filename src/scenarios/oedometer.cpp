@@ -323,9 +323,9 @@ void OedometerTest::record(const char *kind, long steps, const std::vector<Crack
   std::vector<int> fragments_of(world_->particleCount(), 0);
   for (int id : world_->aliveFragments()) ++fragments_of[world_->fragments()[id].particle];
   for (int n : fragments_of) row.clusters_broken += n > 1 ? 1 : 0;
-  row.platen_stress_Pa = (boundaryContactForce_N(world_->contacts(), top_).y() -
-                          world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2) /
-                         def_.width_m;
+  // The contacts carry the whole load: the servo force plus the platen's
+  // weight (loadTo applies stress W less the weight), so nothing is taken off.
+  row.platen_stress_Pa = boundaryContactForce_N(world_->contacts(), top_).y() / def_.width_m;
   for (const ContactPoint &c : world_->contacts())
     row.max_overlap_m = std::max(row.max_overlap_m, -c.separation_m);
   for (const CrackEvaluation &c : cracks) {
