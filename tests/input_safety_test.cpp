@@ -3,11 +3,19 @@
 // unwritable files. Each case gets an error (exit 2, naming what is wrong)
 // or the correct result, never a silent "complete".
 #include "cli_run.h"
+#include "geometry/cluster.h"
+#include "geometry/grading.h"
+#include "scenarios/oedometer_scenario.h"
+#include "scenarios/specimen.h"
+#include "units/input_error.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
 
+using namespace rc;
 using namespace rc::test;
 namespace fs = std::filesystem;
 
@@ -114,4 +122,158 @@ TEST(RunDirectory, RootFilesAndForeignDirectoriesAreRefused) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.stderr_text.find("input file"), std::string::npos) << r.stderr_text;
   EXPECT_TRUE(fs::exists(run / "mine.toml"));
+}
+
+namespace {
+
+// Runs the small scenario with a grading file of the given rows; the outcome.
+CliOutcome runWithGrading(const fs::path &base, const std::string &rows,
+                          const std::string &extra = "") {
+  const fs::path grading = base / "grading.csv";
+  writeTextFile(grading, "size_m,percent_passing\n" + rows);
+  return runCliCapture("run " + smallScenario() + " --out " + (base / "run").string() +
+                       " --set sample.grading_csv=" + grading.string() + extra + " --quiet");
+}
+
+void expectMentions(const CliOutcome &r, const std::vector<std::string> &words) {
+  for (const std::string &word : words)
+    EXPECT_NE(r.stderr_text.find(word), std::string::npos)
+        << "'" << word << "' in " << r.stderr_text;
+}
+
+} // namespace
+
+TEST(Plausibility, GradingInMillimetresIsAnError) {
+  // Was: 0 particles, -nan in creep.csv, status complete.
+  const fs::path base = freshTempDir("rockcreep_grading_mm");
+  const CliOutcome r = runWithGrading(base, "5,0\n6.3,20\n8,60\n10,100\n");
+  EXPECT_EQ(r.status, 2);
+  expectMentions(r, {(base / "grading.csv").string() + ":2", "size_m = 5 m", "mm"});
+  EXPECT_FALSE(fs::exists(base / "run")); // refused before any work
+}
+
+TEST(Plausibility, GradingRowsHaveTwoColumnsAndStartAtZero) {
+  const fs::path base = freshTempDir("rockcreep_grading_rows");
+  CliOutcome r = runWithGrading(base, "0.005,0\n0.0063,20,7\n0.01,100\n");
+  EXPECT_EQ(r.status, 2);
+  expectMentions(r, {"grading.csv:3", "two columns"});
+  r = runWithGrading(base, "0.005,20\n0.0063,40\n0.01,100\n");
+  EXPECT_EQ(r.status, 2);
+  expectMentions(r, {"grading.csv:2", "0 % passing", "20 %"});
+  EXPECT_FALSE(fs::exists(base / "run"));
+}
+
+TEST(Plausibility, AGradingOfTooManyCellsIsRefusedWithTheCount) {
+  // Was: a 0.1-0.2 um grading grew memory past 4 GB in 30 s without a word.
+  const fs::path base = freshTempDir("rockcreep_grading_cells");
+  const CliOutcome r = runWithGrading(base, "1e-7,0\n2e-7,100\n");
+  EXPECT_EQ(r.status, 2);
+  expectMentions(r, {"sample.grading_csv", "sample.max_cells = 1000000", "e+1"});
+  // The estimate is the grading's: the shipped 5-40 mm one makes about 17,000
+  // cells in the default specimen (1 % of the limit), within 10 %.
+  Grading grading = readGradingCsv(sourceFile("data/grading_5_40mm.csv"));
+  const double unit_cell_area = makeCluster("hex61", 1.0).cellArea_m2();
+  const double cells = expectedCellCount(grading, 0.67 * 0.2 * 0.2, unit_cell_area);
+  EXPECT_NEAR(cells, 17000, 1700);
+  // ... and max_cells is a parameter: a lower limit refuses the small scenario.
+  const CliOutcome low = runWithGrading(base, "0.005,0\n0.01,100\n", " --set sample.max_cells=100");
+  EXPECT_EQ(low.status, 2);
+  expectMentions(low, {"sample.max_cells = 100"});
+}
+
+TEST(Plausibility, ASpecimenNarrowerThanThreeLargestGrainsIsAnError) {
+  // Was: 5 mm wide with 5-10 mm grains: initial height 51.87 m, porosity
+  // 0.9993, platen stress -992 Pa, status complete.
+  const fs::path base = freshTempDir("rockcreep_narrow");
+  const CliOutcome r = runCliCapture("run " + smallScenario() + " --out " +
+                                     (base / "run").string() + " --set sample.width_m=0.005");
+  EXPECT_EQ(r.status, 2);
+  expectMentions(r, {"sample.width_m", "0.005", "0.03 m", "grading_5_10mm.csv"});
+  const CliOutcome low = runCliCapture("run " + smallScenario() + " --out " +
+                                       (base / "run").string() + " --set sample.height_m=0.02");
+  EXPECT_EQ(low.status, 2);
+  expectMentions(low, {"sample.height_m", "0.02"});
+  EXPECT_FALSE(fs::exists(base / "run"));
+}
+
+namespace {
+
+// The definition of the quick run, reading the given specimen file.
+OedometerDef quickDefReading(const fs::path &specimen) {
+  const RunContext context = resolveScenario(
+      smallScenario(),
+      {"sample.width_m=0.035", "sample.height_m=0.035", "sample.specimen_in=" + specimen.string()},
+      "/tmp/unused");
+  return oedometerDef(context.params, context.scenario_file);
+}
+
+// readSpecimen's error for a specimen file changed by edit ("" if accepted).
+std::string specimenError(const nlohmann::json &saved, const fs::path &path,
+                          const std::function<void(nlohmann::json &)> &edit) {
+  nlohmann::json changed = saved;
+  edit(changed);
+  writeTextFile(path, changed.dump());
+  try {
+    double region_height_m = 0.0;
+    readSpecimen(quickDefReading(path), region_height_m);
+  } catch (const ScenarioError &error) {
+    return error.what();
+  }
+  return "";
+}
+
+} // namespace
+
+TEST(Plausibility, SpecimenFilesWithImpossibleContentsAreErrors) {
+  // Was: version 99, a negative or 1 m crack, a particle at x = 5 m and
+  // overlapping particles were all accepted.
+  const fs::path base = freshTempDir("rockcreep_specimen_checks");
+  ASSERT_EQ(
+      runCliCapture("run " + smallScenario() + " --out " + (base / "run").string() + quickRunArgs())
+          .status,
+      0);
+  const nlohmann::json saved = nlohmann::json::parse(slurpFile(base / "run" / "specimen.json"));
+  ASSERT_GT(saved.at("particles").size(), 2u);
+  const fs::path path = base / "edited.json";
+  EXPECT_EQ(specimenError(saved, path, [](nlohmann::json &) {}), ""); // as saved: fine
+  auto expectError = [&](const std::function<void(nlohmann::json &)> &edit,
+                         const std::vector<std::string> &words) {
+    const std::string error = specimenError(saved, path, edit);
+    EXPECT_NE(error.find(path.string()), std::string::npos) << error;
+    EXPECT_NE(error.find("sample.specimen_in"), std::string::npos) << error;
+    for (const std::string &word : words) EXPECT_NE(error.find(word), std::string::npos) << error;
+  };
+  expectError([](nlohmann::json &j) { j["version"] = 99; }, {"unknown version 99"});
+  expectError([](nlohmann::json &j) { j.erase("version"); }, {"unknown version"});
+  expectError([](nlohmann::json &j) { j["particles"][1]["crack_half_length_m"][0] = -1e-3; },
+              {"particle 1", "crack half-length -0.001 m"});
+  expectError([](nlohmann::json &j) { j["particles"][1]["crack_half_length_m"][0] = 1.0; },
+              {"particle 1", "crack half-length 1 m"});
+  expectError([](nlohmann::json &j) { j["particles"][2]["position_m"][0] = 5.0; },
+              {"particle 2", "outside the specimen box"});
+  expectError([](nlohmann::json &j) { j["top_platen_y_m"] = 1e-3; }, {"outside the specimen box"});
+  expectError(
+      [](nlohmann::json &j) {
+        j["particles"][1]["position_m"] = j["particles"][0]["position_m"];
+        j["particles"][1]["angle_rad"] = j["particles"][0]["angle_rad"];
+      },
+      {"particles 0 and 1 overlap"});
+  expectError(
+      [](nlohmann::json &j) {
+        for (auto &p : j["particles"]) p["position_m"] = {0.0175, 0.01};
+      },
+      {"overlap"});
+
+  // From the command line: exit 2 before any run directory.
+  writeTextFile(path, [&] {
+    nlohmann::json j = saved;
+    j["version"] = 99;
+    return j.dump();
+  }());
+  const CliOutcome r =
+      runCliCapture("run " + smallScenario() + " --out " + (base / "again").string() +
+                    quickRunArgs() + " --set sample.specimen_in=" + path.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.stderr_text.find("unknown version 99"), std::string::npos) << r.stderr_text;
+  EXPECT_FALSE(fs::exists(base / "again"));
 }

@@ -31,13 +31,28 @@ Grading readGradingCsv(const std::string &path) {
     if (!(row >> size >> comma >> passing) || comma != ',')
       throw ScenarioError(
           fmt::format("{}:{}: expected 'size in m, percent passing in %'", path, number));
-    if (!(size > 0.0) || (!grading.size_m.empty() && size <= grading.size_m.back()))
+    row >> std::ws;
+    if (!row.eof())
+      throw ScenarioError(
+          fmt::format("{}:{}: expected two columns (size_m, percent_passing), found more: '{}'",
+                      path, number, line));
+    if (!(size > 0.0) || !std::isfinite(size) ||
+        (!grading.size_m.empty() && size <= grading.size_m.back()))
       throw ScenarioError(
           fmt::format("{}:{}: size_m must be positive and increasing (m)", path, number));
-    if (passing < 0.0 || passing > 100.0 ||
+    if (size > kMaxGradingSize_m)
+      throw ScenarioError(fmt::format("{}:{}: size_m = {:g} m is above {:g} m: sizes are in "
+                                      "metres (is the file in mm? 5 mm is 0.005)",
+                                      path, number, size, kMaxGradingSize_m));
+    if (!(passing >= 0.0 && passing <= 100.0) ||
         (!grading.percent_passing.empty() && passing < grading.percent_passing.back()))
       throw ScenarioError(
           fmt::format("{}:{}: percent_passing must be 0-100 and non-decreasing (%)", path, number));
+    if (grading.size_m.empty() && passing != 0.0)
+      throw ScenarioError(fmt::format(
+          "{}:{}: the first row must be at 0 % passing (the smallest size), not {:g} %: the "
+          "mass below it would be lost",
+          path, number, passing));
     grading.size_m.push_back(size);
     grading.percent_passing.push_back(passing);
   }
@@ -70,6 +85,17 @@ std::vector<GradedParticle> drawGradedParticles(
     carried = filled - target;
   }
   return particles;
+}
+
+double expectedCellCount(const Grading &grading, double target_area_m2, double cell_area_per_D2) {
+  double cells = 0.0;
+  for (std::size_t k = 0; k + 1 < grading.size_m.size(); ++k) {
+    const double share = (grading.percent_passing[k + 1] - grading.percent_passing[k]) / 100.0;
+    const double a = grading.size_m[k], b = grading.size_m[k + 1];
+    const double mean_d2 = (b * b - a * a) / (2.0 * std::log(b / a));
+    cells += share * target_area_m2 / (cell_area_per_D2 * mean_d2);
+  }
+  return cells;
 }
 
 double gradingMaxSize_m(const Grading &grading) {

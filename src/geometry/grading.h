@@ -17,12 +17,24 @@ struct Grading {
   std::vector<double> percent_passing;
 };
 
-/// Reads a CSV with header "size_m,percent_passing" ('#' lines are comments).
-/// Throws ScenarioError naming the file, the line and what was expected.
+/// Largest sieve size a grading file may give, m: a larger one is taken for
+/// a file in mm.
+constexpr double kMaxGradingSize_m = 1.0;
+
+/// Reads a CSV with header "size_m,percent_passing" ('#' lines are comments):
+/// two columns, sizes increasing in (0, kMaxGradingSize_m], passing
+/// non-decreasing from 0 (first row) to 100 % (last row). Throws
+/// ScenarioError naming the file, the line and what was expected.
 Grading readGradingCsv(const std::string &path);
 
 /// d_max: the smallest sieve that everything passes (m); 0 if none does.
 double gradingMaxSize_m(const Grading &grading);
+
+/// Expected number of cells drawGradedParticles gives for target_area_m2: the
+/// area of each sieve interval over the mean cell area there, a cell of a
+/// particle of diameter D having the area cell_area_per_D2 D^2 (D
+/// log-uniform in the interval: mean D^2 = (b^2 - a^2) / (2 ln(b/a))).
+double expectedCellCount(const Grading &grading, double target_area_m2, double cell_area_per_D2);
 
 /// One particle to place: its shape name and diameter D.
 struct GradedParticle {

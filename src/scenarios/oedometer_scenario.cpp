@@ -5,6 +5,7 @@
 #include "record/files.h"
 #include "record/snapshot_tables.h"
 #include "scenarios/common_params.h"
+#include "scenarios/specimen.h"
 
 #include <fmt/format.h>
 
@@ -49,6 +50,10 @@ std::vector<ParamSpec> oedometerParams() {
           "a prepared specimen (specimen.json of an earlier run) to start from, relative to the "
           "scenario file; empty: draw and deposit a new one",
           "", {}),
+      integerParam("sample.max_cells",
+                   "refuse a grading that would make more cells than this in the specimen "
+                   "(memory, time; the default specimen has about 17,000)",
+                   1000000, 1, 1e9),
       numberParam("sample.porosity", "", "target porosity: sets the solid area (1 - n) W H",
                   d.target_porosity, 0.01, 0.9),
       numberParam("sample.density_kg_per_m3", "kg/m^3", "solid density (specific gravity 2.64)",
@@ -241,6 +246,8 @@ void runOedometerScenario(const RunContext &context) {
   };
   const OedometerResult result = runOedometer(def, context.seed, vtk_dir, progress);
   if (!context.quiet && terminal) std::fprintf(stderr, "\n");
+  if (result.particles == 0 || result.creep.empty())
+    throw std::runtime_error("the specimen has no particles: nothing to test");
 
   CsvTable creep({"time_s", "steps", "axial_strain", "porosity", "kind", "bonds_broken",
                   "fragments", "clusters_broken", "subcritical_cracks", "critical_cracks",
@@ -362,6 +369,17 @@ void runOedometerScenario(const RunContext &context) {
   summary["psd"] =
       writePsdOutputs(out, result.fragments_prepared, result.fragments_final, def.sieve_size);
   writeJson((out / "summary.json").string(), summary);
+  // A result with non-finite numbers cannot be trusted: written, but failed.
+  for (std::size_t i = 0; i < result.creep.size(); ++i) {
+    const CreepRow &r = result.creep[i];
+    for (const auto &[column, value] :
+         {std::pair{"time_s", r.time_s}, std::pair{"axial_strain", r.axial_strain},
+          std::pair{"porosity", r.porosity}, std::pair{"platen_stress_Pa", r.platen_stress_Pa},
+          std::pair{"max_overlap_m", r.max_overlap_m}})
+      if (!std::isfinite(value))
+        throw std::runtime_error(
+            fmt::format("creep.csv row {}: {} is {} (not finite)", i + 1, column, value));
+  }
   if (result.warnings_step_cap > 0 && !context.quiet)
     std::fprintf(stderr, "rockcreep: warning: %d equilibria stopped at numerics.max_settle_steps\n",
                  result.warnings_step_cap);
@@ -373,7 +391,8 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   OedometerDef d = tableOneDefaults();
   d.width_m = p.number("sample.width_m");
   d.height_m = p.number("sample.height_m");
-  d.grading = readGradingCsv(resolveScenarioPath(scenario_file, p.text("sample.grading_csv")));
+  const std::string grading_file = resolveScenarioPath(scenario_file, p.text("sample.grading_csv"));
+  d.grading = readGradingCsv(grading_file);
   if (!p.text("sample.specimen_in").empty())
     d.specimen_in = resolveScenarioPath(scenario_file, p.text("sample.specimen_in"));
   d.shapes = splitList(p.text("sample.shapes"));
@@ -417,6 +436,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   if (relax.profile == RelaxProfile::reference) relax = referenceOf(relax);
   d.velocity_iterations = int(p.integer("numerics.velocity_iterations"));
   d.position_iterations = int(p.integer("numerics.position_iterations"));
+  checkSpecimenPlausible(d, grading_file, p.integer("sample.max_cells"));
   return d;
 }
 
@@ -511,6 +531,15 @@ void deriveOedometerParams(ParamSet &params) {
   params.set("crack.threshold_Pa_sqrt_m", 0.3e6, "crack.parameter_set");
 }
 
+// Before the run directory: the grading, the plausibility of the specimen,
+// and a saved specimen's contents.
+void checkOedometerInputs(const RunContext &context) {
+  const OedometerDef def = oedometerDef(context.params, context.scenario_file);
+  if (def.specimen_in.empty()) return;
+  double region_height_m = 0.0;
+  readSpecimen(def, region_height_m);
+}
+
 ScenarioKind oedometerScenarioKind() {
   return {"oedometer_creep",
           "confined specimen under constant vertical stress; event-driven creep of virtual cracks "
@@ -518,7 +547,8 @@ ScenarioKind oedometerScenarioKind() {
           oedometerParams,
           runOedometerScenario,
           deriveOedometerParams,
-          analyzeOedometer};
+          analyzeOedometer,
+          checkOedometerInputs};
 }
 
 } // namespace rc

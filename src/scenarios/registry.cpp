@@ -117,6 +117,7 @@ void prepareRunDirectory(const RunContext &context) {
 
 void runScenario(const ScenarioKind &kind, const RunContext &context) {
   namespace fs = std::filesystem;
+  if (kind.check) kind.check(context);
   prepareRunDirectory(context);
   const std::string manifest_path = (fs::path(context.out_dir) / "manifest.json").string();
   nlohmann::json manifest;

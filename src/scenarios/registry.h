@@ -31,6 +31,10 @@ struct ScenarioKind {
   /// Optional: recomputes the derived figures of a finished run from its raw
   /// outputs (run directory, its manifest), so analysis changes need no rerun.
   std::function<void(const std::string &, const nlohmann::json &)> analyze = nullptr;
+  /// Optional: checks the inputs (files the parameters name, plausibility)
+  /// before anything is written, so bad input leaves no run directory.
+  /// Throws ScenarioError.
+  std::function<void(const RunContext &)> check = nullptr;
 };
 
 /// `rockcreep analyze`: checks the run is complete and calls its kind's analysis.
@@ -52,7 +56,7 @@ RunContext resolveScenario(const std::string &file, const std::vector<std::strin
 /// a rockcreep manifest.json) that holds none of the run's input files.
 void prepareRunDirectory(const RunContext &context);
 
-/// Runs: prepareRunDirectory, writes manifest.json as "running", calls the kind,
+/// Runs: the kind's check, prepareRunDirectory, writes manifest.json as "running", calls the kind,
 /// then marks the manifest "complete" with the wall time. Throws on failure
 /// (the manifest then says "failed").
 void runScenario(const ScenarioKind &kind, const RunContext &context);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <numbers>
 
@@ -27,7 +28,76 @@ double boundingRadius_m(const ClusterGeometry &g, Vec2 &centroid) {
   return radius;
 }
 
+// A saved specimen that cannot be: cracks longer than their particle, cells
+// outside the box (0 <= x <= W, 0 <= y <= the platen), particles overlapping
+// by more than a quarter of a cell spacing. fail throws.
+void checkSpecimenContents(const std::vector<PlacedParticle> &particles, double width_m,
+                           double top_platen_y_m,
+                           const std::function<void(const std::string &)> &fail) {
+  struct Placed {
+    std::vector<Vec2> cells_m; // world frame
+    Vec2 centre_m;
+    double radius_m, cell_radius_m;
+  };
+  std::vector<Placed> placed;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const ClusterGeometry &g = particles[i].particle.geometry;
+    for (double a : particles[i].particle.crack_half_length_m)
+      if (!(a >= 0.0 && a <= 0.5 * g.diameter_m)) // l = 2a <= A D with A <= 1
+        fail(fmt::format("particle {}: crack half-length {:g} m is not in 0 to D/2 = {:g} m", i, a,
+                         0.5 * g.diameter_m));
+    Placed p;
+    Vec2 centroid;
+    p.radius_m = boundingRadius_m(g, centroid);
+    p.centre_m = particles[i].pose.toWorld(centroid);
+    p.cell_radius_m = g.cell_radius_m;
+    for (const Vec2 &c : g.cell_centres_m) {
+      const Vec2 w = particles[i].pose.toWorld(c);
+      if (!(w.x() >= 0.0 && w.x() <= width_m && w.y() >= 0.0 && w.y() <= top_platen_y_m))
+        fail(fmt::format("particle {} at ({:g}, {:g}) m lies outside the specimen box (0 to {:g} "
+                         "m wide, 0 to {:g} m high)",
+                         i, p.centre_m.x(), p.centre_m.y(), width_m, top_platen_y_m));
+      p.cells_m.push_back(w);
+    }
+    placed.push_back(std::move(p));
+  }
+  for (std::size_t i = 0; i < placed.size(); ++i)
+    for (std::size_t k = i + 1; k < placed.size(); ++k) {
+      const Placed &a = placed[i], &b = placed[k];
+      if ((a.centre_m - b.centre_m).norm() >= a.radius_m + b.radius_m) continue;
+      // Touching cells are r_a + r_b apart (face to face) or more.
+      const double closest = 0.75 * (a.cell_radius_m + b.cell_radius_m);
+      for (const Vec2 &ca : a.cells_m)
+        for (const Vec2 &cb : b.cells_m)
+          if ((ca - cb).squaredNorm() < closest * closest)
+            fail(fmt::format("particles {} and {} overlap (cells {:g} m apart, touching cells "
+                             "are {:g} m apart)",
+                             i, k, (ca - cb).norm(), a.cell_radius_m + b.cell_radius_m));
+    }
+}
+
 } // namespace
+
+void checkSpecimenPlausible(const OedometerDef &def, const std::string &grading_file,
+                            std::int64_t max_cells) {
+  if (!def.specimen_in.empty()) return; // the specimen file is checked as it is read
+  const double d_max = gradingMaxSize_m(def.grading);
+  for (const auto &[key, size] :
+       {std::pair{"sample.width_m", def.width_m}, std::pair{"sample.height_m", def.height_m}})
+    if (size < kMinGrainsAcross * d_max)
+      throw ScenarioError(
+          fmt::format("key '{}' = {:g} m: the specimen must be at least {:g} largest grains "
+                      "across, {:g} m (d_max = {:g} m in {})",
+                      key, size, kMinGrainsAcross, kMinGrainsAcross * d_max, d_max, grading_file));
+  const double unit_cell_area = makeCluster("hex61", 1.0, def.cell_shape).cellArea_m2();
+  const double cells = expectedCellCount(
+      def.grading, (1.0 - def.target_porosity) * def.width_m * def.height_m, unit_cell_area);
+  if (cells > double(max_cells))
+    throw ScenarioError(fmt::format(
+        "{} (key 'sample.grading_csv'): the grading from {:g} m would make about {:.3g} cells in "
+        "this specimen, more than sample.max_cells = {} (memory and time: raise it if meant)",
+        grading_file, def.grading.size_m.front(), cells, max_cells));
+}
 
 std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
                                          double &region_height_m) {
@@ -99,7 +169,11 @@ std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region
   } catch (const nlohmann::json::exception &e) {
     fail(std::string("not JSON: ") + e.what());
   }
-  if (j.value("format", "") != "rockcreep-specimen") fail("not a rockcreep specimen (format)");
+  if (!j.is_object() || j.value("format", "") != "rockcreep-specimen")
+    fail("not a rockcreep specimen (format)");
+  if (!j.contains("version") || j["version"] != kSpecimenVersion)
+    fail(fmt::format("unknown version {} (this program reads version {})",
+                     j.contains("version") ? j["version"].dump() : "(none)", kSpecimenVersion));
   if (std::abs(j.value("width_m", 0.0) - def.width_m) > 1e-12)
     fail(fmt::format("specimen width {} m differs from sample.width_m = {} m",
                      j.value("width_m", 0.0), def.width_m));
@@ -127,6 +201,7 @@ std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region
     fail(e.what());
   }
   if (particles.empty()) fail("no particles");
+  checkSpecimenContents(particles, def.width_m, region_height_m + 1e-3, fail);
   return particles;
 }
 

@@ -21,6 +21,18 @@ struct PlacedParticle {
   Pose pose;
 };
 
+/// The version of the specimen file format this program writes and reads.
+constexpr int kSpecimenVersion = 1;
+/// A specimen must be at least this many largest grains (d_max) wide and high.
+constexpr double kMinGrainsAcross = 3.0;
+
+/// Checks before any work that def's specimen makes sense with its grading
+/// (unless it comes from def.specimen_in): sample.width_m and height_m at
+/// least kMinGrainsAcross d_max, and the grading's expected cell count at most
+/// max_cells. Throws ScenarioError naming the key, the value and grading_file.
+void checkSpecimenPlausible(const OedometerDef &def, const std::string &grading_file,
+                            std::int64_t max_cells);
+
 /// Draws particles that fill (1 - n) W H by def.grading and def.shapes, each
 /// with its virtual cracks, and places them largest first without overlap of
 /// their bounding circles in a tall region 0 <= x <= W, y >= 0; region_height_m
@@ -32,7 +44,11 @@ std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
 /// Reads the specimen file def.specimen_in (cells of def.cell_shape, which may
 /// differ from the saved one; the width must equal def.width_m); every bond
 /// intact. region_height_m receives the saved top platen height less 1 mm.
-/// Throws ScenarioError naming the file and the key 'sample.specimen_in'.
+/// Throws ScenarioError naming the file and the key 'sample.specimen_in' for
+/// another format or version, and for impossible contents: a crack longer than
+/// its particle (half-length outside 0 to D/2), a particle outside the box
+/// (0 <= x <= W, 0 <= y <= the platen), particles overlapping by more than a
+/// quarter of a cell spacing.
 std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region_height_m);
 
 /// Writes a prepared specimen to path: every particle's shape, size, pose and
