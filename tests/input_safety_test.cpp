@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -276,4 +277,84 @@ TEST(Plausibility, SpecimenFilesWithImpossibleContentsAreErrors) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.stderr_text.find("unknown version 99"), std::string::npos) << r.stderr_text;
   EXPECT_FALSE(fs::exists(base / "again"));
+}
+
+TEST(Analyze, TruncatedTablesAndUnknownOptionsAreRefused) {
+  // Was: creep.csv cut at a line end rewrote lambda_t (7.92e-4 to 5.53e-4)
+  // with exit 0; analyze --set crack.A=0.3 was silently ignored.
+  const fs::path base = freshTempDir("rockcreep_analyze_truncated");
+  const fs::path run = base / "run";
+  ASSERT_EQ(runCliCapture("run " + smallScenario() + " --out " + run.string() +
+                          " --set sample.width_m=0.035 --set sample.height_m=0.035"
+                          " --set test.end_time_s=1e3 --set output.vtk=false --quiet")
+                .status,
+            0);
+  ASSERT_EQ(runCliCapture("analyze " + run.string()).status, 0);
+  const std::string creep = slurpFile(run / "creep.csv"), events = slurpFile(run / "events.csv");
+  const std::string summary = slurpFile(run / "summary.json");
+  ASSERT_GT(std::count(creep.begin(), creep.end(), '\n'), 3);
+  ASSERT_GT(std::count(events.begin(), events.end(), '\n'), 1);
+
+  auto withoutLastLine = [](const std::string &text) {
+    return text.substr(0, text.rfind('\n', text.size() - 2) + 1);
+  };
+  auto expectRefused = [&](const std::string &file, const std::string &text,
+                           const std::string &words) {
+    writeTextFile(run / file, text);
+    const CliOutcome r = runCliCapture("analyze " + run.string());
+    EXPECT_EQ(r.status, 2) << file << ": " << r.stderr_text;
+    EXPECT_NE(r.stderr_text.find((run / file).string()), std::string::npos) << r.stderr_text;
+    EXPECT_NE(r.stderr_text.find(words), std::string::npos) << r.stderr_text;
+    EXPECT_EQ(slurpFile(run / "summary.json"), summary); // nothing rewritten
+  };
+  expectRefused("creep.csv", withoutLastLine(creep), "summary.json creep_rows");
+  expectRefused("creep.csv", creep.substr(0, creep.size() - 5), "no line end");
+  writeTextFile(run / "creep.csv", creep);
+  expectRefused("events.csv", withoutLastLine(events), "summary.json events_rows");
+  writeTextFile(run / "events.csv", events);
+
+  // A run from before summary.json counted rows: the failure counts and the end row.
+  nlohmann::json old = nlohmann::json::parse(summary);
+  old.erase("creep_rows");
+  old.erase("events_rows");
+  writeTextFile(run / "summary.json", old.dump(2) + "\n");
+  const std::string old_summary = slurpFile(run / "summary.json");
+  ASSERT_EQ(old.at("stop_reason"), "end time");
+  writeTextFile(run / "creep.csv", withoutLastLine(creep));
+  CliOutcome r = runCliCapture("analyze " + run.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.stderr_text.find("'end' row"), std::string::npos) << r.stderr_text;
+  writeTextFile(run / "creep.csv", creep);
+  writeTextFile(run / "events.csv", withoutLastLine(events));
+  r = runCliCapture("analyze " + run.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.stderr_text.find("critical + subcritical"), std::string::npos) << r.stderr_text;
+  EXPECT_EQ(slurpFile(run / "summary.json"), old_summary);
+  writeTextFile(run / "events.csv", events);
+
+  // Only analysis options: the accepted ones are listed.
+  r = runCliCapture("analyze " + run.string() + " --set crack.A=0.3");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.stderr_text.find("crack.A"), std::string::npos) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("accepted: output.sieve_size"), std::string::npos) << r.stderr_text;
+  EXPECT_EQ(runCliCapture("analyze " + run.string() + " --set output.sieve_size=min_feret").status,
+            0);
+}
+
+TEST(Analyze, ATruncatedCrushingTableIsRefused) {
+  const fs::path run = freshTempDir("rockcreep_analyze_crush") / "run";
+  ASSERT_EQ(runCliCapture("run " + sourceFile("scenarios/single_particle_crush.toml") + " --out " +
+                          run.string() + " --set test.particles=3 --set output.vtk=false --quiet")
+                .status,
+            0);
+  ASSERT_EQ(runCliCapture("analyze " + run.string()).status, 0);
+  const std::string results = slurpFile(run / "crush_results.csv");
+  writeTextFile(run / "crush_results.csv",
+                results.substr(0, results.rfind('\n', results.size() - 2) + 1));
+  const CliOutcome r = runCliCapture("analyze " + run.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.stderr_text.find("2 rows"), std::string::npos) << r.stderr_text;
+  const CliOutcome option = runCliCapture("analyze " + run.string() + " --set crack.A=0.3");
+  EXPECT_EQ(option.status, 2);
+  EXPECT_NE(option.stderr_text.find("it has none"), std::string::npos) << option.stderr_text;
 }

@@ -46,7 +46,11 @@ CsvData readCsv(const std::string &path) {
   CsvData data;
   data.path = path;
   std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
+  int number = 1;
+  for (; std::getline(in, line); ++number) {
+    if (in.eof())
+      throw ScenarioError(
+          fmt::format("{}:{}: the last line has no line end: the file is cut short", path, number));
     if (number == 1) {
       data.header = split(line);
       continue;
@@ -61,6 +65,13 @@ CsvData readCsv(const std::string &path) {
   }
   if (data.header.empty()) throw ScenarioError(fmt::format("{}: empty file", path));
   return data;
+}
+
+void expectRowCount(const CsvData &table, std::size_t expected, const std::string &source) {
+  if (table.rows.size() != expected)
+    throw ScenarioError(fmt::format("{}: {} rows, but {} says {}: the table is truncated or was "
+                                    "changed since the run",
+                                    table.path, table.rows.size(), source, expected));
 }
 
 } // namespace rc

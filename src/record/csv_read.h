@@ -21,7 +21,12 @@ struct CsvData {
 };
 
 /// Reads a CSV written by CsvTable (no quoting). Throws ScenarioError with the
-/// file and line for a missing file or a row of the wrong width.
+/// file and line for a missing file, a row of the wrong width, or a last line
+/// without its line end (a file cut short).
 CsvData readCsv(const std::string &path);
+
+/// Throws ScenarioError naming the file unless the table has expected rows
+/// (what `source`, e.g. "summary.json creep_rows", recorded when it was written).
+void expectRowCount(const CsvData &table, std::size_t expected, const std::string &source);
 
 } // namespace rc

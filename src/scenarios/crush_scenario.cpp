@@ -174,6 +174,12 @@ namespace {
 void analyzeCrush(const std::string &run_dir, const nlohmann::json &manifest) {
   namespace fs = std::filesystem;
   const CsvData table = readCsv((fs::path(run_dir) / "crush_results.csv").string());
+  // One row per particle and diameter: fewer is a truncated table.
+  const nlohmann::json &parameters = manifest.at("parameters");
+  const std::size_t diameters =
+      std::max<std::size_t>(1, parameters.at("test.size_series_m").size());
+  expectRowCount(table, diameters * parameters.at("test.particles").get<std::size_t>(),
+                 "manifest.json test.particles x diameters");
   const int diameter = table.column("diameter_m"), first = table.column("first_crack_strength_Pa"),
             pattern = table.column("first_failure_pattern"),
             mode = table.column("first_failure_mode"), peak = table.column("strength_Pa");

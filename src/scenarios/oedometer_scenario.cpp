@@ -352,6 +352,8 @@ void runOedometerScenario(const RunContext &context) {
     return broken;
   }();
   summary["equilibria_at_step_cap"] = result.warnings_step_cap;
+  summary["creep_rows"] = result.creep.size(); // analyze checks the tables against these
+  summary["events_rows"] = result.failures.size();
   const RelaxCounts &relax = result.relax_counts;
   summary["relaxation"] = {{"profile", toString(def.relax.profile)},
                            {"events", relax.events},
@@ -464,6 +466,35 @@ CompressibilityIndex compressibilityIndex(const OedometerResult &result) {
   return index;
 }
 
+namespace {
+
+// A table cut at a line end reads as a shorter run: creep.csv and events.csv
+// must have the rows summary.json recorded (runs from before it recorded them:
+// events as its failure counts, and creep.csv ending at an "end" row unless
+// the event cap stopped the run).
+void checkTablesComplete(const std::string &run_dir, const CsvData &creep,
+                         const nlohmann::json &summary) {
+  namespace fs = std::filesystem;
+  const CsvData events = readCsv((fs::path(run_dir) / "events.csv").string());
+  if (summary.contains("creep_rows") && summary["creep_rows"].is_number_unsigned()) {
+    expectRowCount(creep, summary["creep_rows"].get<std::size_t>(), "summary.json creep_rows");
+  } else if (summary.value("stop_reason", "") != "event cap" &&
+             creep.rows.back()[std::size_t(creep.column("kind"))] != "end") {
+    throw ScenarioError(fmt::format("{}: the last row is not the 'end' row: the table is "
+                                    "truncated",
+                                    creep.path));
+  }
+  if (summary.contains("events_rows") && summary["events_rows"].is_number_unsigned()) {
+    expectRowCount(events, summary["events_rows"].get<std::size_t>(), "summary.json events_rows");
+  } else if (summary.contains("failures") && summary["failures"].is_object()) {
+    const nlohmann::json &f = summary["failures"];
+    expectRowCount(events, f.value("critical", 0) + f.value("subcritical", 0),
+                   "summary.json failures (critical + subcritical)");
+  }
+}
+
+} // namespace
+
 // Recomputes the lambda_t figures of summary.json from creep.csv, and the PSD
 // files and measures from the prepared and final fragments.csv.
 void analyzeOedometer(const std::string &run_dir, const nlohmann::json &manifest) {
@@ -487,8 +518,10 @@ void analyzeOedometer(const std::string &run_dir, const nlohmann::json &manifest
   {
     std::ifstream in(summary_path);
     if (!in) throw ScenarioError(summary_path + ": cannot open");
-    in >> summary;
+    summary = nlohmann::json::parse(in, nullptr, false);
+    if (!summary.is_object()) throw ScenarioError(summary_path + ": not a JSON object");
   }
+  checkTablesComplete(run_dir, table, summary);
   const CompressibilityIndex index = compressibilityIndex(result);
   summary["lambda_t"] = index.defined ? nlohmann::json(index.lambda_t) : nlohmann::json(nullptr);
   summary["lambda_t_t1_s"] = index.t1_s;
@@ -548,7 +581,8 @@ ScenarioKind oedometerScenarioKind() {
           runOedometerScenario,
           deriveOedometerParams,
           analyzeOedometer,
-          checkOedometerInputs};
+          checkOedometerInputs,
+          {"output.sieve_size"}};
 }
 
 } // namespace rc

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -172,10 +173,16 @@ void analyzeRun(const std::string &run_dir, const std::vector<std::string> &over
   for (const std::string &assignment : overrides) {
     const auto equals = assignment.find('=');
     const std::string key = assignment.substr(0, equals);
-    if (equals == std::string::npos || !manifest["parameters"].contains(key))
-      throw ScenarioError(fmt::format("--set '{}': expected key=value with a key of this run's "
-                                      "parameters",
-                                      assignment));
+    const auto &options = kind->analysis_options;
+    if (equals == std::string::npos ||
+        std::find(options.begin(), options.end(), key) == options.end()) {
+      std::string accepted;
+      for (const std::string &option : options) accepted += (accepted.empty() ? "" : ", ") + option;
+      throw ScenarioError(fmt::format(
+          "--set '{}': expected key=value with an analysis option of {} ({}); other parameters "
+          "change the run: run it again",
+          assignment, kind->name, accepted.empty() ? "it has none" : "accepted: " + accepted));
+    }
     manifest["parameters"][key] = assignment.substr(equals + 1);
   }
   kind->analyze(run_dir, manifest);

@@ -35,6 +35,9 @@ struct ScenarioKind {
   /// before anything is written, so bad input leaves no run directory.
   /// Throws ScenarioError.
   std::function<void(const RunContext &)> check = nullptr;
+  /// The parameters `analyze --set` may change (they change the analysis,
+  /// not the run); any other key is refused.
+  std::vector<std::string> analysis_options = {};
 };
 
 /// `rockcreep analyze`: checks the run is complete and calls its kind's analysis.
