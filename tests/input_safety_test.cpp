@@ -5,10 +5,12 @@
 #include "cli_run.h"
 #include "geometry/cluster.h"
 #include "geometry/grading.h"
+#include "record/csv_read.h"
 #include "scenarios/oedometer_scenario.h"
 #include "scenarios/specimen.h"
 #include "units/input_error.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -357,4 +359,69 @@ TEST(Analyze, ATruncatedCrushingTableIsRefused) {
   const CliOutcome option = runCliCapture("analyze " + run.string() + " --set crack.A=0.3");
   EXPECT_EQ(option.status, 2);
   EXPECT_NE(option.stderr_text.find("it has none"), std::string::npos) << option.stderr_text;
+}
+
+namespace {
+
+nlohmann::json readJsonFile(const fs::path &path) {
+  return nlohmann::json::parse(slurpFile(path));
+}
+
+} // namespace
+
+TEST(NumericalTrouble, TheEventCapHoldsExactlyAndIsReported) {
+  // Was: 984 events for a cap of 300 at 1e8 Pa (a cascade ran past the cap);
+  // here 41 for a cap of 5 at 1e7 Pa.
+  const fs::path run = freshTempDir("rockcreep_event_cap") / "run";
+  const CliOutcome r = runCliCapture("run " + smallScenario() + " --out " + run.string() +
+                                     " --set sample.width_m=0.035 --set sample.height_m=0.035"
+                                     " --set test.stress_Pa=1e7 --set test.max_events=5"
+                                     " --set output.vtk=false --quiet");
+  ASSERT_EQ(r.status, 0) << r.stderr_text;
+  const std::string events = slurpFile(run / "events.csv");
+  EXPECT_EQ(std::count(events.begin(), events.end(), '\n'), 1 + 5);
+  EXPECT_EQ(readJsonFile(run / "summary.json").at("stop_reason"), "event cap");
+  const nlohmann::json manifest = readJsonFile(run / "manifest.json");
+  EXPECT_EQ(manifest.at("status"), "complete");
+  EXPECT_EQ(manifest.at("stopped"), "max_events");
+  ASSERT_EQ(manifest.at("warnings").size(), 1u);
+  EXPECT_NE(r.stderr_text.find("warning: the run stopped at test.max_events = 5"),
+            std::string::npos)
+      << r.stderr_text;
+}
+
+TEST(NumericalTrouble, EquilibriaAtTheStepCapAreWarnedAndCounted) {
+  const fs::path run = freshTempDir("rockcreep_step_cap") / "run";
+  const CliOutcome r = runCliCapture("run " + smallScenario() + " --out " + run.string() +
+                                     " --set sample.width_m=0.035 --set sample.height_m=0.035"
+                                     " --set numerics.max_settle_steps=10 --set test.max_events=2"
+                                     " --set output.vtk=false --quiet");
+  ASSERT_EQ(r.status, 0) << r.stderr_text;
+  const nlohmann::json manifest = readJsonFile(run / "manifest.json");
+  const int capped = manifest.at("equilibria_at_step_cap").get<int>();
+  EXPECT_GT(capped, 0);
+  EXPECT_EQ(readJsonFile(run / "summary.json").at("equilibria_at_step_cap").get<int>(), capped);
+  EXPECT_NE(r.stderr_text.find(fmt::format("warning: {} of", capped)), std::string::npos)
+      << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("numerics.max_settle_steps = 10"), std::string::npos);
+}
+
+TEST(NumericalTrouble, UnconvergedCrushingSettlesAreWarnedAndCounted) {
+  // Was: flagged only in the unconverged_settles column of crush_results.csv.
+  const fs::path run = freshTempDir("rockcreep_crush_unconverged") / "run";
+  const CliOutcome r = runCliCapture(
+      "run " + sourceFile("scenarios/single_particle_crush.toml") + " --out " + run.string() +
+      " --set test.particles=2 --set numerics.settle_max_steps=10 --set output.vtk=false --quiet");
+  ASSERT_EQ(r.status, 0) << r.stderr_text;
+  const CsvData results = readCsv((run / "crush_results.csv").string());
+  int column_total = 0;
+  for (std::size_t i = 0; i < results.rows.size(); ++i)
+    column_total += int(results.number(i, results.column("unconverged_settles")));
+  EXPECT_GT(column_total, 0);
+  const nlohmann::json manifest = readJsonFile(run / "manifest.json");
+  EXPECT_EQ(manifest.at("unconverged_settles").get<int>(), column_total);
+  EXPECT_EQ(manifest.at("warnings").size(), 1u);
+  EXPECT_NE(r.stderr_text.find(fmt::format("warning: {} settles of", column_total)),
+            std::string::npos)
+      << r.stderr_text;
 }

@@ -325,6 +325,18 @@ void runCrush(const RunContext &context) {
   failures.write((out / "failures.csv").string());
 
   writeJson((out / "weibull.json").string(), crushStatistics(all, series));
+
+  int unconverged = 0, particles_unconverged = 0;
+  for (const CrushResult &r : all) {
+    unconverged += r.unconverged_settles;
+    particles_unconverged += r.unconverged_settles > 0;
+  }
+  context.notes.counts["unconverged_settles"] = unconverged;
+  if (unconverged > 0)
+    context.notes.warn(fmt::format(
+        "{} settles of {} of {} particles stopped at numerics.settle_max_steps = {} before they "
+        "came to rest: their strengths are uncertain (crush_results.csv unconverged_settles)",
+        unconverged, particles_unconverged, all.size(), def.settle.max_steps));
 }
 
 } // namespace

@@ -434,6 +434,9 @@ OedometerResult OedometerTest::run(const std::string &vtk_dir, const ProgressFn 
     std::stable_sort(critical.begin(), critical.end(), [](const auto *a, const auto *b) {
       return a->mts.equivalent_Pa_sqrt_m > b->mts.equivalent_Pa_sqrt_m;
     });
+    // The event cap holds exactly: a cascade is cut there, the highest K_e failing first.
+    critical.resize(
+        std::min(critical.size(), std::size_t(def_.max_events) - result_.failures.size()));
     for (const CrackEvaluation *c : critical) fail(*c, time_s, "critical");
     const long event_steps = relaxAfterFailures();
     current = evaluate();

@@ -382,9 +382,19 @@ void runOedometerScenario(const RunContext &context) {
         throw std::runtime_error(
             fmt::format("creep.csv row {}: {} is {} (not finite)", i + 1, column, value));
   }
-  if (result.warnings_step_cap > 0 && !context.quiet)
-    std::fprintf(stderr, "rockcreep: warning: %d equilibria stopped at numerics.max_settle_steps\n",
-                 result.warnings_step_cap);
+  RunNotes &notes = context.notes;
+  notes.counts["equilibria_at_step_cap"] = result.warnings_step_cap;
+  if (result.warnings_step_cap > 0)
+    notes.warn(fmt::format("{} of {} equilibria stopped at numerics.max_settle_steps = {} before "
+                           "the equilibrium criteria held (summary.json equilibria_at_step_cap)",
+                           result.warnings_step_cap, result.creep.size() + 1,
+                           def.relax.max_settle_steps));
+  if (result.stop_reason == "event cap") {
+    notes.stopped = "max_events";
+    notes.warn(fmt::format("the run stopped at test.max_events = {} failures, at creep time {:g} "
+                           "s: the creep (or the instantaneous cascade) was not finished",
+                           def.max_events, result.end_time_s));
+  }
 }
 
 } // namespace

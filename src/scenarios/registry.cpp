@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -44,7 +45,7 @@ RunContext resolveScenario(const std::string &file, const std::vector<std::strin
                                         0,
                                         4294967295.0,
                                         {}});
-  RunContext context{ParamSet(std::move(specs)), 1, file, out_dir, false};
+  RunContext context{ParamSet(std::move(specs)), 1, file, out_dir, false, false, {}};
   context.params.loadFile(file, kind_name);
   for (const std::string &assignment : overrides) context.params.applyOverride(assignment);
   if (kind->derive) kind->derive(context.params);
@@ -136,14 +137,24 @@ void runScenario(const ScenarioKind &kind, const RunContext &context) {
   writeJson(manifest_path, manifest);
 
   const auto start = std::chrono::steady_clock::now();
+  auto addNotes = [&] {
+    const RunNotes &notes = context.notes;
+    for (const std::string &warning : notes.warnings)
+      std::fprintf(stderr, "rockcreep: warning: %s\n", warning.c_str());
+    manifest["warnings"] = notes.warnings;
+    for (const auto &[key, value] : notes.counts.items()) manifest[key] = value;
+    if (!notes.stopped.empty()) manifest["stopped"] = notes.stopped;
+  };
   try {
     kind.run(context);
   } catch (const std::exception &error) {
+    addNotes();
     manifest["status"] = "failed";
     manifest["error"] = error.what();
     writeJson(manifest_path, manifest);
     throw;
   }
+  addNotes();
   manifest["wall_time_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   manifest["status"] = "complete";

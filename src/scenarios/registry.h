@@ -10,6 +10,16 @@
 
 namespace rc {
 
+/// What a run reports beyond its files, for its manifest: numerical trouble
+/// and early stops, so they are not only a column in some table.
+struct RunNotes {
+  std::vector<std::string> warnings;                ///< each also printed on stderr
+  nlohmann::json counts = nlohmann::json::object(); ///< e.g. "unconverged_settles": 3
+  std::string stopped; ///< why the run stopped short, e.g. "max_events"; empty: it did not
+
+  void warn(std::string message) { warnings.push_back(std::move(message)); }
+};
+
 /// What a run is given: resolved parameters, the seed, where to write.
 struct RunContext {
   ParamSet params;
@@ -18,6 +28,9 @@ struct RunContext {
   std::string out_dir;
   bool quiet = false;
   bool force = false; ///< an existing run directory is emptied and run again (`--force`)
+  /// Filled by the kind's run (the only part of the context it changes);
+  /// runScenario prints the warnings and puts all of it into the manifest.
+  mutable RunNotes notes;
 };
 
 struct ScenarioKind {
@@ -60,8 +73,9 @@ RunContext resolveScenario(const std::string &file, const std::vector<std::strin
 void prepareRunDirectory(const RunContext &context);
 
 /// Runs: the kind's check, prepareRunDirectory, writes manifest.json as "running", calls the kind,
-/// then marks the manifest "complete" with the wall time. Throws on failure
-/// (the manifest then says "failed").
+/// then marks the manifest "complete" with the wall time and the run's notes
+/// ("warnings", its counts, "stopped"), printing the warnings on stderr.
+/// Throws on failure (the manifest then says "failed", with the notes so far).
 void runScenario(const ScenarioKind &kind, const RunContext &context);
 
 } // namespace rc
