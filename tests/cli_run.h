@@ -18,11 +18,10 @@ struct CliOutcome {
   std::string stderr_text;
 };
 
-/// Runs `rockcreep ARGUMENTS` (a shell command line), stdout discarded.
-inline CliOutcome runCliCapture(const std::string &arguments) {
-  const std::string command = std::string(ROCKCREEP_CLI) + " " + arguments + " 2>&1 >/dev/null";
+/// Runs a shell command line, stdout discarded.
+inline CliOutcome runShellCapture(const std::string &command_line) {
   CliOutcome outcome;
-  FILE *pipe = popen(command.c_str(), "r");
+  FILE *pipe = popen((command_line + " 2>&1 >/dev/null").c_str(), "r");
   if (!pipe) return outcome;
   char buffer[4096];
   for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
@@ -30,6 +29,11 @@ inline CliOutcome runCliCapture(const std::string &arguments) {
   const int status = pclose(pipe);
   outcome.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return outcome;
+}
+
+/// Runs `rockcreep ARGUMENTS` (a shell command line), stdout discarded.
+inline CliOutcome runCliCapture(const std::string &arguments) {
+  return runShellCapture(std::string(ROCKCREEP_CLI) + " " + arguments);
 }
 
 /// A file's whole content ("" if it cannot be read).

@@ -6,6 +6,7 @@
 #include "geometry/cluster.h"
 #include "geometry/grading.h"
 #include "record/csv_read.h"
+#include "record/files.h"
 #include "scenarios/oedometer_scenario.h"
 #include "scenarios/specimen.h"
 #include "units/input_error.h"
@@ -17,6 +18,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 using namespace rc;
 using namespace rc::test;
@@ -424,4 +426,67 @@ TEST(NumericalTrouble, UnconvergedCrushingSettlesAreWarnedAndCounted) {
   EXPECT_NE(r.stderr_text.find(fmt::format("warning: {} settles of", column_total)),
             std::string::npos)
       << r.stderr_text;
+}
+
+namespace {
+
+// writeFileAtomic's error message ("" if it wrote).
+std::string writeError(const fs::path &path, const std::string &content) {
+  try {
+    writeFileAtomic(path.string(), content);
+  } catch (const std::runtime_error &error) {
+    return error.what();
+  }
+  return "";
+}
+
+} // namespace
+
+TEST(OutputFiles, AFullDiskIsNamedWithItsReasonAndLeavesNoTemporaryFile) {
+  // Was: the message named manifest.json.tmp whatever failed, never the
+  // reason, and .tmp files stayed. /dev/full fails every write with ENOSPC.
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const fs::path dir = freshTempDir("rockcreep_disk_full");
+  const fs::path path = dir / "creep.csv";
+  writeTextFile(path, "the old table\n");
+  fs::create_symlink("/dev/full", dir / "creep.csv.tmp");
+  const std::string error = writeError(path, std::string(100000, 'x'));
+  EXPECT_NE(error.find("cannot write " + path.string()), std::string::npos) << error;
+  EXPECT_NE(error.find("No space left on device"), std::string::npos) << error;
+  EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "creep.csv.tmp")));
+  EXPECT_EQ(slurpFile(path), "the old table\n"); // untouched
+
+  // A directory that cannot hold the file: named, with the reason.
+  writeTextFile(dir / "not_a_dir", "");
+  const std::string missing = writeError(dir / "not_a_dir" / "summary.json", "{}");
+  EXPECT_NE(missing.find((dir / "not_a_dir" / "summary.json").string()), std::string::npos);
+  EXPECT_NE(missing.find("Not a directory"), std::string::npos) << missing;
+  if (geteuid() != 0) { // root writes into read-only directories
+    fs::create_directories(dir / "read_only");
+    fs::permissions(dir / "read_only", fs::perms::owner_read | fs::perms::owner_exec);
+    const std::string denied = writeError(dir / "read_only" / "events.csv", "a\n");
+    EXPECT_NE(denied.find("Permission denied"), std::string::npos) << denied;
+    fs::permissions(dir / "read_only", fs::perms::owner_all);
+  }
+  EXPECT_EQ(writeError(dir / "fine.csv", "a\n"), "");
+  EXPECT_EQ(slurpFile(dir / "fine.csv"), "a\n");
+}
+
+TEST(OutputFiles, ARunThatCannotWriteFailsNamingTheFileAndLeavesNoTemporaryFiles) {
+  // The file size limit (RLIMIT_FSIZE, SIGXFSZ ignored) makes the first large
+  // file fail as a full quota would, after the manifest is written.
+  const fs::path run = freshTempDir("rockcreep_write_limit") / "run";
+  const CliOutcome r = runShellCapture(
+      "sh -c 'ulimit -f 16; trap \"\" XFSZ; exec " + std::string(ROCKCREEP_CLI) + " run " +
+      smallScenario() + " --out " + run.string() + quickRunArgs() + " --set output.vtk=true'");
+  EXPECT_EQ(r.status, 1) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("cannot write " + (run / "vtk" / "initial.vtp").string()),
+            std::string::npos)
+      << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("File too large"), std::string::npos) << r.stderr_text;
+  const nlohmann::json manifest = readJsonFile(run / "manifest.json");
+  EXPECT_EQ(manifest.at("status"), "failed");
+  EXPECT_NE(manifest.at("error").get<std::string>().find("File too large"), std::string::npos);
+  for (const auto &entry : fs::recursive_directory_iterator(run))
+    EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
 }

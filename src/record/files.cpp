@@ -2,23 +2,31 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cstdio>
-#include <fstream>
+#include <cstring>
 #include <stdexcept>
 
 namespace rc {
 
 void writeFileAtomic(const std::string &path, const std::string &content) {
   const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", temporary));
-    out << content;
-    out.flush();
-    if (!out) throw std::runtime_error(fmt::format("cannot write '{}'", temporary));
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0)
-    throw std::runtime_error(fmt::format("cannot rename '{}' to '{}'", temporary, path));
+  // The failing call's reason (ENOSPC: "No space left on device"), and no
+  // temporary file left behind: on a full disk it holds the space a failed
+  // manifest needs.
+  auto fail = [&](const char *what, int error) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error(
+        fmt::format("cannot write {}: {} {}: {}", path, what, temporary, std::strerror(error)));
+  };
+  std::FILE *out = std::fopen(temporary.c_str(), "wb");
+  if (!out) fail("cannot create", errno);
+  const bool written = std::fwrite(content.data(), 1, content.size(), out) == content.size();
+  int error = written ? 0 : errno;
+  if (std::fflush(out) != 0 && !error) error = errno;
+  if (std::fclose(out) != 0 && !error) error = errno;
+  if (error) fail("writing", error);
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) fail("renaming", errno);
 }
 
 void writeJson(const std::string &path, const nlohmann::json &value) {

@@ -9,7 +9,9 @@
 
 namespace rc {
 
-/// Writes content to path atomically (path.tmp, then rename). Throws std::runtime_error.
+/// Writes content to path atomically (path.tmp, then rename). Throws
+/// std::runtime_error naming path and the reason (e.g. "No space left on
+/// device"); path.tmp is removed then, and path is as it was.
 void writeFileAtomic(const std::string &path, const std::string &content);
 void writeJson(const std::string &path, const nlohmann::json &value);
 

@@ -151,7 +151,11 @@ void runScenario(const ScenarioKind &kind, const RunContext &context) {
     addNotes();
     manifest["status"] = "failed";
     manifest["error"] = error.what();
-    writeJson(manifest_path, manifest);
+    try {
+      writeJson(manifest_path, manifest);
+    } catch (const std::exception &also) { // e.g. the disk is still full: say so, keep the cause
+      std::fprintf(stderr, "rockcreep: %s (the manifest still says \"running\")\n", also.what());
+    }
     throw;
   }
   addNotes();
