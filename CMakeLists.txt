@@ -93,6 +93,7 @@ if(ROCKCREEP_BUILD_TESTS)
     tests/welded_cluster_test.cpp
     tests/relaxation_test.cpp
     tests/input_safety_test.cpp
+    tests/fuzz_test.cpp
   )
   target_link_libraries(rockcreep_tests PRIVATE rockcreep::engine GTest::gtest_main)
   target_compile_definitions(rockcreep_tests PRIVATE

@@ -249,6 +249,10 @@ TEST(Plausibility, SpecimenFilesWithImpossibleContentsAreErrors) {
     for (const std::string &word : words) EXPECT_NE(error.find(word), std::string::npos) << error;
   };
   expectError([](nlohmann::json &j) { j["version"] = 99; }, {"unknown version 99"});
+  // Found by the fuzz run (tests/fuzz_test.cpp): these escaped as other exceptions (exit 1).
+  expectError([](nlohmann::json &j) { j["particles"][0]["position_m"] = {0.01}; },
+              {"position_m is not [x, y]"});
+  expectError([](nlohmann::json &j) { j["width_m"] = "wide"; }, {"malformed"});
   expectError([](nlohmann::json &j) { j.erase("version"); }, {"unknown version"});
   expectError([](nlohmann::json &j) { j["particles"][1]["crack_half_length_m"][0] = -1e-3; },
               {"particle 1", "crack half-length -0.001 m"});

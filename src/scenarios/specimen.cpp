@@ -169,18 +169,19 @@ std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region
   } catch (const nlohmann::json::exception &e) {
     fail(std::string("not JSON: ") + e.what());
   }
-  if (!j.is_object() || j.value("format", "") != "rockcreep-specimen")
-    fail("not a rockcreep specimen (format)");
-  if (!j.contains("version") || j["version"] != kSpecimenVersion)
-    fail(fmt::format("unknown version {} (this program reads version {})",
-                     j.contains("version") ? j["version"].dump() : "(none)", kSpecimenVersion));
-  if (std::abs(j.value("width_m", 0.0) - def.width_m) > 1e-12)
-    fail(fmt::format("specimen width {} m differs from sample.width_m = {} m",
-                     j.value("width_m", 0.0), def.width_m));
   // Another cell shape is allowed: the same particles (shape, size, pose,
   // cracks) with disk instead of hexagon cells, or back, re-settled.
   std::vector<PlacedParticle> particles;
   try {
+    if (!j.is_object() || j.value("format", "") != "rockcreep-specimen")
+      fail("not a rockcreep specimen (format)");
+    if (!j.contains("version") || j["version"] != kSpecimenVersion)
+      fail(fmt::format("unknown version {} (this program reads version {})",
+                       j.contains("version") ? j["version"].dump() : "(none)", kSpecimenVersion));
+    const double width_m = j.at("width_m").get<double>();
+    if (!(std::abs(width_m - def.width_m) <= 1e-12))
+      fail(fmt::format("specimen width {} m differs from sample.width_m = {} m", width_m,
+                       def.width_m));
     region_height_m = j.at("top_platen_y_m").get<double>() - 1e-3; // the platen starts 1 mm above
     for (const auto &p : j.at("particles")) {
       ClusterGeometry geometry = makeCluster(p.at("shape").get<std::string>(),
@@ -192,8 +193,9 @@ std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region
       particle.bond_intact.assign(geometry.bonds.size(), 1);
       particle.geometry = std::move(geometry);
       const auto position = p.at("position_m").get<std::vector<double>>();
-      particles.push_back({std::move(particle), Pose{Vec2(position.at(0), position.at(1)),
-                                                     p.at("angle_rad").get<double>()}});
+      if (position.size() != 2) fail("a particle's position_m is not [x, y] in m");
+      particles.push_back({std::move(particle),
+                           Pose{Vec2(position[0], position[1]), p.at("angle_rad").get<double>()}});
     }
   } catch (const nlohmann::json::exception &e) {
     fail(std::string("malformed: ") + e.what());
