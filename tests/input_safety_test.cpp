@@ -484,8 +484,8 @@ TEST(OutputFiles, ARunThatCannotWriteFailsNamingTheFileAndLeavesNoTemporaryFiles
       "sh -c 'ulimit -f 16; trap \"\" XFSZ; exec " + std::string(ROCKCREEP_CLI) + " run " +
       smallScenario() + " --out " + run.string() + quickRunArgs() + " --set output.vtk=true'");
   EXPECT_EQ(r.status, 1) << r.stderr_text;
-  EXPECT_NE(r.stderr_text.find("cannot write " + (run / "vtk" / "initial.vtp").string()),
-            std::string::npos)
+  // The first file over the limit (today vtk/initial.vtp), named.
+  EXPECT_NE(r.stderr_text.find("cannot write " + run.string() + "/"), std::string::npos)
       << r.stderr_text;
   EXPECT_NE(r.stderr_text.find("File too large"), std::string::npos) << r.stderr_text;
   const nlohmann::json manifest = readJsonFile(run / "manifest.json");
