@@ -101,6 +101,8 @@ if(ROCKCREEP_BUILD_TESTS)
     tests/creep_laws_test.cpp
     tests/sweep_test.cpp
     tests/world_state_test.cpp
+    tests/input_safety_test.cpp
+    tests/fuzz_test.cpp
   )
   target_link_libraries(rockcreep_tests PRIVATE rockcreep::engine GTest::gtest_main)
   target_compile_definitions(rockcreep_tests PRIVATE

@@ -424,8 +424,9 @@ void OedometerTest::record(const char *kind, long steps, const std::vector<Crack
   std::vector<int> fragments_of(world_->particleCount(), 0);
   for (int id : world_->aliveFragments()) ++fragments_of[world_->fragments()[id].particle];
   for (int n : fragments_of) row.clusters_broken += n > 1 ? 1 : 0;
-  row.platen_stress_Pa =
-      (platen_force_N_ - world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2) / def_.width_m;
+  // The contacts carry the whole load: the servo force plus the platen's
+  // weight (loadTo applies stress W less the weight), so nothing is taken off.
+  row.platen_stress_Pa = platen_force_N_ / def_.width_m;
   for (const ContactPoint &c : world_->contacts())
     row.max_overlap_m = std::max(row.max_overlap_m, -c.separation_m);
   for (const CrackEvaluation &c : cracks) {
@@ -589,6 +590,9 @@ bool OedometerTest::failCritical(const std::string &vtk_dir) {
   std::stable_sort(critical.begin(), critical.end(), [](const auto *a, const auto *b) {
     return a->mts.equivalent_Pa_sqrt_m > b->mts.equivalent_Pa_sqrt_m;
   });
+  // The event cap holds exactly: a cascade is cut there, the highest K_e failing first.
+  critical.resize(
+      std::min(critical.size(), std::size_t(def_.max_events) - result_.failures.size()));
   for (const CrackEvaluation *c : critical) fail(*c, time_s_, "critical");
   const long event_steps = relaxAfterFailures();
   cracks_ = evaluate();

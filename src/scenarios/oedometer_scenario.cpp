@@ -7,6 +7,7 @@
 #include "record/state_io.h"
 #include "scenarios/common_params.h"
 #include "scenarios/stop_signals.h"
+#include "scenarios/specimen.h"
 
 #include <fmt/format.h>
 
@@ -58,6 +59,10 @@ std::vector<ParamSpec> oedometerParams() {
           "a prepared specimen (specimen.json of an earlier run) to start from, relative to the "
           "scenario file; empty: draw and deposit a new one",
           "", {}),
+      integerParam("sample.max_cells",
+                   "refuse a grading that would make more cells than this in the specimen "
+                   "(memory, time; the default specimen has about 17,000)",
+                   1000000, 1, 1e9),
       numberParam("sample.porosity", "", "target porosity: sets the solid area (1 - n) W H",
                   d.target_porosity, 0.01, 0.9),
       numberParam("sample.density_kg_per_m3", "kg/m^3", "solid density (specific gravity 2.64)",
@@ -430,6 +435,9 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
                     context.out_dir),
         StopSignals::name(signal), int(result.failures.size()));
   }
+  if (result.particles == 0 || result.creep.empty())
+    throw std::runtime_error("the specimen has no particles: nothing to test");
+
 
   if (def.probe_defect) {
     CsvTable defect({"event", "relaxation", "rounds", "steps", "reference_steps", "event_strain",
@@ -494,6 +502,8 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
     return broken;
   }();
   summary["equilibria_at_step_cap"] = result.warnings_step_cap;
+  summary["creep_rows"] = result.creep.size(); // analyze checks the tables against these
+  summary["events_rows"] = result.failures.size();
   const RelaxCounts &relax = result.relax_counts;
   summary["relaxation"] = {{"profile", toString(def.relax.profile)},
                            {"events", relax.events},
@@ -519,9 +529,30 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
       writePsdOutputs(out, result.fragments_prepared, result.fragments_final, def.sieve_size);
   writeJson((out / "summary.json").string(), summary);
   fs::remove(checkpoint_path); // complete: nothing to resume
-  if (result.warnings_step_cap > 0 && !context.quiet)
-    std::fprintf(stderr, "rockcreep: warning: %d equilibria stopped at numerics.max_settle_steps\n",
-                 result.warnings_step_cap);
+  // A result with non-finite numbers cannot be trusted: written, but failed.
+  for (std::size_t i = 0; i < result.creep.size(); ++i) {
+    const CreepRow &r = result.creep[i];
+    for (const auto &[column, value] :
+         {std::pair{"time_s", r.time_s}, std::pair{"axial_strain", r.axial_strain},
+          std::pair{"porosity", r.porosity}, std::pair{"platen_stress_Pa", r.platen_stress_Pa},
+          std::pair{"max_overlap_m", r.max_overlap_m}})
+      if (!std::isfinite(value))
+        throw std::runtime_error(
+            fmt::format("creep.csv row {}: {} is {} (not finite)", i + 1, column, value));
+  }
+  RunNotes &notes = context.notes;
+  notes.counts["equilibria_at_step_cap"] = result.warnings_step_cap;
+  if (result.warnings_step_cap > 0)
+    notes.warn(fmt::format("{} of {} equilibria stopped at numerics.max_settle_steps = {} before "
+                           "the equilibrium criteria held (summary.json equilibria_at_step_cap)",
+                           result.warnings_step_cap, result.creep.size() + 1,
+                           def.relax.max_settle_steps));
+  if (result.stop_reason == "event cap") {
+    notes.stopped = "max_events";
+    notes.warn(fmt::format("the run stopped at test.max_events = {} failures, at creep time {:g} "
+                           "s: the creep (or the instantaneous cascade) was not finished",
+                           def.max_events, result.end_time_s));
+  }
 }
 
 void runOedometerScenario(const RunContext &context) {
@@ -539,7 +570,8 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   const double scale = p.number("sample.scale");
   d.width_m = scale * p.number("sample.width_m");
   d.height_m = scale * p.number("sample.height_m");
-  d.grading = readGradingCsv(resolveScenarioPath(scenario_file, p.text("sample.grading_csv")));
+  const std::string grading_file = resolveScenarioPath(scenario_file, p.text("sample.grading_csv"));
+  d.grading = readGradingCsv(grading_file);
   for (double &size : d.grading.size_m) size *= scale;
   if (!p.text("sample.specimen_in").empty())
     d.specimen_in = resolveScenarioPath(scenario_file, p.text("sample.specimen_in"));
@@ -585,6 +617,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   if (relax.profile == RelaxProfile::reference) relax = referenceOf(relax);
   d.velocity_iterations = int(p.integer("numerics.velocity_iterations"));
   d.position_iterations = int(p.integer("numerics.position_iterations"));
+  checkSpecimenPlausible(d, grading_file, p.integer("sample.max_cells"));
   return d;
 }
 
@@ -612,6 +645,35 @@ CompressibilityIndex compressibilityIndex(const OedometerResult &result) {
   return index;
 }
 
+namespace {
+
+// A table cut at a line end reads as a shorter run: creep.csv and events.csv
+// must have the rows summary.json recorded (runs from before it recorded them:
+// events as its failure counts, and creep.csv ending at an "end" row unless
+// the event cap stopped the run).
+void checkTablesComplete(const std::string &run_dir, const CsvData &creep,
+                         const nlohmann::json &summary) {
+  namespace fs = std::filesystem;
+  const CsvData events = readCsv((fs::path(run_dir) / "events.csv").string());
+  if (summary.contains("creep_rows") && summary["creep_rows"].is_number_unsigned()) {
+    expectRowCount(creep, summary["creep_rows"].get<std::size_t>(), "summary.json creep_rows");
+  } else if (summary.value("stop_reason", "") != "event cap" &&
+             creep.rows.back()[std::size_t(creep.column("kind"))] != "end") {
+    throw ScenarioError(fmt::format("{}: the last row is not the 'end' row: the table is "
+                                    "truncated",
+                                    creep.path));
+  }
+  if (summary.contains("events_rows") && summary["events_rows"].is_number_unsigned()) {
+    expectRowCount(events, summary["events_rows"].get<std::size_t>(), "summary.json events_rows");
+  } else if (summary.contains("failures") && summary["failures"].is_object()) {
+    const nlohmann::json &f = summary["failures"];
+    expectRowCount(events, f.value("critical", 0) + f.value("subcritical", 0),
+                   "summary.json failures (critical + subcritical)");
+  }
+}
+
+} // namespace
+
 // Recomputes the lambda_t figures of summary.json from creep.csv, and the PSD
 // files and measures from the prepared and final fragments.csv.
 void analyzeOedometer(const std::string &run_dir, const nlohmann::json &manifest) {
@@ -635,8 +697,10 @@ void analyzeOedometer(const std::string &run_dir, const nlohmann::json &manifest
   {
     std::ifstream in(summary_path);
     if (!in) throw ScenarioError(summary_path + ": cannot open");
-    in >> summary;
+    summary = nlohmann::json::parse(in, nullptr, false);
+    if (!summary.is_object()) throw ScenarioError(summary_path + ": not a JSON object");
   }
+  checkTablesComplete(run_dir, table, summary);
   const CompressibilityIndex index = compressibilityIndex(result);
   summary["lambda_t"] = index.defined ? nlohmann::json(index.lambda_t) : nlohmann::json(nullptr);
   summary["lambda_t_t1_s"] = index.t1_s;
@@ -681,6 +745,15 @@ void deriveOedometerParams(ParamSet &params) {
   params.set("crack.threshold_Pa_sqrt_m", 0.3e6, "crack.parameter_set");
 }
 
+// Before the run directory: the grading, the plausibility of the specimen,
+// and a saved specimen's contents.
+void checkOedometerInputs(const RunContext &context) {
+  const OedometerDef def = oedometerDef(context.params, context.scenario_file);
+  if (def.specimen_in.empty()) return;
+  double region_height_m = 0.0;
+  readSpecimen(def, region_height_m);
+}
+
 ScenarioKind oedometerScenarioKind() {
   return {"oedometer_creep",
           "confined specimen under constant vertical stress; event-driven creep of virtual cracks "
@@ -689,7 +762,9 @@ ScenarioKind oedometerScenarioKind() {
           runOedometerScenario,
           deriveOedometerParams,
           analyzeOedometer,
-          resumeOedometerScenario};
+          resumeOedometerScenario,
+          checkOedometerInputs,
+          {"output.sieve_size"}};
 }
 
 } // namespace rc

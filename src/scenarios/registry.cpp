@@ -1,12 +1,15 @@
 #include "scenarios/registry.h"
 
 #include "record/files.h"
+#include "scenarios/common_params.h"
 #include "scenarios/crush_scenario.h"
 #include "scenarios/oedometer_scenario.h"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -52,25 +55,42 @@ std::string utcNow() {
 
 // Calls the kind with the manifest kept up to date: "running" now, then
 // "complete", "failed" with the error, or "interrupted".
-void runTracked(const std::string &manifest_path, nlohmann::json &manifest,
+void runTracked(const std::string &manifest_path, nlohmann::json &manifest, const RunNotes &notes,
                 const std::function<void()> &work) {
   manifest["status"] = "running";
   writeJson(manifest_path, manifest);
   const auto start = std::chrono::steady_clock::now();
+  auto addNotes = [&] {
+    for (const std::string &warning : notes.warnings)
+      std::fprintf(stderr, "rockcreep: warning: %s\n", warning.c_str());
+    manifest["warnings"] = notes.warnings;
+    for (const auto &[key, value] : notes.counts.items()) manifest[key] = value;
+    if (!notes.stopped.empty()) manifest["stopped"] = notes.stopped;
+  };
+  auto writeEnd = [&] {
+    try {
+      writeJson(manifest_path, manifest);
+    } catch (const std::exception &also) { // e.g. the disk is still full: say so, keep the cause
+      std::fprintf(stderr, "rockcreep: %s (the manifest still says \"running\")\n", also.what());
+    }
+  };
   try {
     work();
   } catch (const RunInterrupted &stop) {
+    addNotes();
     manifest["status"] = "interrupted";
     manifest["interrupted"] = {
         {"signal", stop.signal_name}, {"events", stop.events}, {"utc", utcNow()}};
-    writeJson(manifest_path, manifest);
+    writeEnd();
     throw;
   } catch (const std::exception &error) {
+    addNotes();
     manifest["status"] = "failed";
     manifest["error"] = error.what();
-    writeJson(manifest_path, manifest);
+    writeEnd();
     throw;
   }
+  addNotes();
   manifest["wall_time_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   manifest["status"] = "complete";
@@ -132,9 +152,74 @@ RunContext resolveScenario(const std::string &file, const std::vector<std::strin
   return context;
 }
 
+namespace {
+
+// Whether path lies inside dir (both made absolute and normal first).
+bool isInside(const std::filesystem::path &path, const std::filesystem::path &dir) {
+  namespace fs = std::filesystem;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path));
+  const fs::path d = fs::weakly_canonical(fs::absolute(dir));
+  auto pi = p.begin();
+  for (auto di = d.begin(); di != d.end(); ++di, ++pi)
+    if (pi == p.end() || *pi != *di) return false;
+  return true;
+}
+
+// A directory a rockcreep run wrote: its manifest.json names the program.
+bool isRunDirectory(const std::filesystem::path &dir) {
+  std::ifstream in(dir / "manifest.json");
+  if (!in) return false;
+  const nlohmann::json manifest = nlohmann::json::parse(in, nullptr, false);
+  return manifest.is_object() && manifest.value("program", "") == "rockcreep";
+}
+
+} // namespace
+
+void prepareRunDirectory(const RunContext &context) {
+  namespace fs = std::filesystem;
+  const std::string &out = context.out_dir;
+  if (out.empty()) throw ScenarioError("--out: an empty directory name");
+  std::error_code error;
+  const fs::path absolute = fs::weakly_canonical(fs::absolute(out), error);
+  if (!error && absolute == absolute.root_path())
+    throw ScenarioError(fmt::format("--out {}: the filesystem root is not a run directory", out));
+  const fs::file_status status = fs::status(out, error);
+  if (fs::exists(status) && !fs::is_directory(status))
+    throw ScenarioError(fmt::format("--out {}: exists and is not a directory", out));
+  if (!fs::exists(status)) {
+    fs::create_directories(out, error);
+    if (error)
+      throw ScenarioError(
+          fmt::format("--out {}: cannot create the directory: {}", out, error.message()));
+    return;
+  }
+  if (fs::is_empty(out, error) && !error) return;
+  if (!context.force)
+    throw ScenarioError(fmt::format(
+        "--out {}: the directory exists and is not empty{}; give another --out, or --force to "
+        "empty it and run again",
+        out, isRunDirectory(out) ? " (it holds a run)" : ""));
+  if (!isRunDirectory(out))
+    throw ScenarioError(fmt::format("--out {}: not a run directory (no rockcreep manifest.json): "
+                                    "--force empties only run directories",
+                                    out));
+  // Emptying must not delete what this run is about to read.
+  std::vector<std::string> inputs = {context.scenario_file};
+  for (const ParamSpec &spec : context.params.specs())
+    if (const auto *text = std::get_if<std::string>(&spec.value); text && !text->empty())
+      inputs.push_back(resolveScenarioPath(context.scenario_file, *text));
+  for (const std::string &input : inputs)
+    if (!input.empty() && fs::is_regular_file(input, error) && isInside(input, out))
+      throw ScenarioError(fmt::format("--out {} --force: would delete the input file {} "
+                                      "(copy it out of the run directory first)",
+                                      out, input));
+  for (const fs::directory_entry &entry : fs::directory_iterator(out)) fs::remove_all(entry.path());
+}
+
 void runScenario(const ScenarioKind &kind, const RunContext &context) {
   namespace fs = std::filesystem;
-  fs::create_directories(context.out_dir);
+  if (kind.check) kind.check(context);
+  prepareRunDirectory(context);
   const std::string manifest_path = (fs::path(context.out_dir) / "manifest.json").string();
   nlohmann::json manifest;
   manifest["program"] = "rockcreep";
@@ -147,7 +232,7 @@ void runScenario(const ScenarioKind &kind, const RunContext &context) {
   manifest["parameters"] = context.params.toJson();
   manifest["started_utc"] = utcNow();
   const RunLock lock(context.out_dir);
-  runTracked(manifest_path, manifest, [&] { kind.run(context); });
+  runTracked(manifest_path, manifest, context.notes, [&] { kind.run(context); });
 }
 
 void resumeRun(const std::string &run_dir, bool quiet) {
@@ -189,7 +274,7 @@ void resumeRun(const std::string &run_dir, bool quiet) {
   manifest.erase("error");
   manifest.erase("interrupted");
   manifest["resumed_utc"].push_back(utcNow());
-  runTracked(manifest_path, manifest, [&] { kind->resume(context); });
+  runTracked(manifest_path, manifest, context.notes, [&] { kind->resume(context); });
 }
 
 void analyzeRun(const std::string &run_dir, const std::vector<std::string> &overrides) {
@@ -208,10 +293,16 @@ void analyzeRun(const std::string &run_dir, const std::vector<std::string> &over
   for (const std::string &assignment : overrides) {
     const auto equals = assignment.find('=');
     const std::string key = assignment.substr(0, equals);
-    if (equals == std::string::npos || !manifest["parameters"].contains(key))
-      throw ScenarioError(fmt::format("--set '{}': expected key=value with a key of this run's "
-                                      "parameters",
-                                      assignment));
+    const auto &options = kind->analysis_options;
+    if (equals == std::string::npos ||
+        std::find(options.begin(), options.end(), key) == options.end()) {
+      std::string accepted;
+      for (const std::string &option : options) accepted += (accepted.empty() ? "" : ", ") + option;
+      throw ScenarioError(fmt::format(
+          "--set '{}': expected key=value with an analysis option of {} ({}); other parameters "
+          "change the run: run it again",
+          assignment, kind->name, accepted.empty() ? "it has none" : "accepted: " + accepted));
+    }
     manifest["parameters"][key] = assignment.substr(equals + 1);
   }
   kind->analyze(run_dir, manifest);

@@ -11,6 +11,16 @@
 
 namespace rc {
 
+/// What a run reports beyond its files, for its manifest: numerical trouble
+/// and early stops, so they are not only a column in some table.
+struct RunNotes {
+  std::vector<std::string> warnings;                ///< each also printed on stderr
+  nlohmann::json counts = nlohmann::json::object(); ///< e.g. "unconverged_settles": 3
+  std::string stopped; ///< why the run stopped short, e.g. "max_events"; empty: it did not
+
+  void warn(std::string message) { warnings.push_back(std::move(message)); }
+};
+
 /// What a run is given: resolved parameters, the seed, where to write.
 struct RunContext {
   ParamSet params;
@@ -18,6 +28,10 @@ struct RunContext {
   std::string scenario_file; ///< empty when run from defaults
   std::string out_dir;
   bool quiet = false;
+  bool force = false; ///< an existing run directory is emptied and run again (`--force`)
+  /// Filled by the kind's run (the only part of the context it changes);
+  /// runScenario prints the warnings and puts all of it into the manifest.
+  mutable RunNotes notes;
 };
 
 struct ScenarioKind {
@@ -34,6 +48,13 @@ struct ScenarioKind {
   /// Optional: continues an interrupted or killed run in context.out_dir from
   /// its last checkpoint; the same outputs as a run that was never stopped.
   std::function<void(const RunContext &)> resume = nullptr;
+  /// Optional: checks the inputs (files the parameters name, plausibility)
+  /// before anything is written, so bad input leaves no run directory.
+  /// Throws ScenarioError.
+  std::function<void(const RunContext &)> check = nullptr;
+  /// The parameters `analyze --set` may change (they change the analysis,
+  /// not the run); any other key is refused.
+  std::vector<std::string> analysis_options = {};
 };
 
 /// A run stopped by a signal at an event boundary, after writing a checkpoint:
@@ -61,10 +82,19 @@ const ScenarioKind *findScenarioKind(const std::string &name);
 RunContext resolveScenario(const std::string &file, const std::vector<std::string> &overrides,
                            const std::string &out_dir);
 
-/// Runs: creates out_dir, writes manifest.json as "running", calls the kind,
-/// then marks the manifest "complete" with the wall time. Throws on failure
-/// (the manifest then says "failed" with the error) and RunInterrupted (the
-/// manifest says "interrupted").
+/// Makes context.out_dir ready for a new run: created if absent, used if empty.
+/// Refused (ScenarioError naming the directory): the filesystem root, a path
+/// that is not a directory, and an existing non-empty directory unless
+/// context.force; force empties it first, but only a run directory (it holds
+/// a rockcreep manifest.json) that holds none of the run's input files.
+void prepareRunDirectory(const RunContext &context);
+
+/// Runs: the kind's check, prepareRunDirectory, writes manifest.json as
+/// "running", calls the kind, then marks the manifest "complete" with the wall
+/// time and the run's notes ("warnings", its counts, "stopped"), printing the
+/// warnings on stderr. Throws on failure (the manifest then says "failed" with
+/// the error and the notes so far) and RunInterrupted (the manifest says
+/// "interrupted").
 void runScenario(const ScenarioKind &kind, const RunContext &context);
 
 /// `rockcreep resume RUN_DIR`: a run whose manifest says "interrupted",

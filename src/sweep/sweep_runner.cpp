@@ -97,6 +97,11 @@ struct Running {
   std::chrono::steady_clock::time_point start;
 };
 
+// Beside the case's directory, not in it: `run` takes only an empty directory.
+fs::path caseLog(const fs::path &dir) {
+  return fs::path(dir.string() + ".log");
+}
+
 pid_t spawnCase(const std::string &program, const SweepSpec &spec, const SweepCase &one,
                 const fs::path &dir) {
   std::vector<std::string> args = {"rockcreep",
@@ -114,7 +119,7 @@ pid_t spawnCase(const std::string &program, const SweepSpec &spec, const SweepCa
   std::vector<char *> argv;
   for (std::string &arg : args) argv.push_back(arg.data());
   argv.push_back(nullptr);
-  const std::string log = (dir / "run.log").string();
+  const std::string log = caseLog(dir).string();
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
@@ -291,8 +296,8 @@ SweepRunResult runSweep(const SweepSpec &spec, const SweepRunOptions &options) {
             : WIFEXITED(status)   ? fmt::format("exit status {}", WEXITSTATUS(status))
                                   : "stopped";
         result.failed.push_back(fmt::format("case {} ({}) failed, {}: {} (log: {})", run.one->index,
-                                            run.one->name, how, lastLine(dir / "run.log"),
-                                            (dir / "run.log").string()));
+                                            run.one->name, how, lastLine(caseLog(dir)),
+                                            caseLog(dir).string()));
         if (options.progress) {
           if (terminal) std::fprintf(stderr, "\r\033[K");
           std::fprintf(stderr, "sweep: %s\n", result.failed.back().c_str());
