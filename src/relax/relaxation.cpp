@@ -38,7 +38,7 @@ RelaxDef referenceOf(RelaxDef def) {
   def.profile = RelaxProfile::reference;
   def.strain_tolerance /= 10.0;
   def.force_tolerance /= 10.0;
-  def.motion_tolerance /= 10.0;
+  def.motion_tolerance = def.motion_tolerance > 0.0 ? def.motion_tolerance / 10.0 : 1e-3;
   def.max_settle_steps *= 5;
   return def;
 }

@@ -55,8 +55,9 @@ struct RelaxDef {
   double force_tolerance = 1e-3;
   /// Largest displacement of a load-bearing body over one check interval
   /// (centre, plus rotation x half its particle's diameter) / reference
-  /// length; 0: not checked. 1e-2 of the smallest cell radius is about 1 um.
-  double motion_tolerance = 1e-2;
+  /// length; 0: not checked. Off by default: on the 200 mm specimen's
+  /// instantaneous cascade 1e-2 kept settles going to the step cap (README).
+  double motion_tolerance = 0.0;
   int check_every = 50;         ///< steps between checks
   int max_settle_steps = 20000; ///< cap per settle, with a warning
   /// A load-bearing body is balanced when what the contact forces cannot
@@ -91,7 +92,7 @@ public:
 };
 
 /// The reference profile's criteria from the given ones: strain, force and
-/// motion tolerances / 10, step cap x 5.
+/// motion tolerances / 10 (motion 1e-3 where it is not checked), step cap x 5.
 RelaxDef referenceOf(RelaxDef def);
 
 /// What one relaxation did.
