@@ -39,6 +39,7 @@ RelaxDef referenceOf(RelaxDef def) {
   def.strain_tolerance /= 10.0;
   def.force_tolerance /= 10.0;
   def.motion_tolerance = def.motion_tolerance > 0.0 ? def.motion_tolerance / 10.0 : 1e-3;
+  def.average_platen_force = true;
   def.max_settle_steps *= 5;
   return def;
 }
@@ -151,7 +152,9 @@ RelaxReport Relaxer::settleAll() {
     // is the platen's momentum balance.
     carried_sum_N += boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
     if (report.steps % def_.check_every != 0) continue;
-    const double carried_N = carried_sum_N / def_.check_every;
+    const double carried_N = def_.average_platen_force
+                                 ? carried_sum_N / def_.check_every
+                                 : boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
     carried_sum_N = 0.0;
     report.platen_force_N = carried_N;
     if (report.steps < 2 * def_.check_every) continue;

@@ -50,9 +50,13 @@ struct RelaxDef {
   /// interval / accumulated strain, with the platen's force balance and the
   /// load-bearing bodies at rest.
   double strain_tolerance = 1e-3;
-  /// |platen contact force - applied| / applied, the force averaged over the
-  /// check interval.
-  double force_tolerance = 1e-3;
+  double force_tolerance = 1e-3; ///< |platen contact force - applied| / applied
+  /// The platen force tested: false, the last step's (the paper's criterion as
+  /// the project has run it); true, its mean over the check interval (one
+  /// step's impulses scatter by about 1 %). The mean gives smaller defects per
+  /// failure but, on the small specimen, more breakage than the reference in
+  /// the ensemble (README), so it is the reference's, not the default's.
+  bool average_platen_force = false;
   /// Largest displacement of a load-bearing body over one check interval
   /// (centre, plus rotation x half its particle's diameter) / reference
   /// length; 0: not checked. Off by default: on the 200 mm specimen's
@@ -92,7 +96,8 @@ public:
 };
 
 /// The reference profile's criteria from the given ones: strain, force and
-/// motion tolerances / 10 (motion 1e-3 where it is not checked), step cap x 5.
+/// motion tolerances / 10 (motion 1e-3 where it is not checked), the platen
+/// force averaged over the check interval, step cap x 5.
 RelaxDef referenceOf(RelaxDef def);
 
 /// What one relaxation did.

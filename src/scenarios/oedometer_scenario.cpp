@@ -6,8 +6,8 @@
 #include "record/snapshot_tables.h"
 #include "record/state_io.h"
 #include "scenarios/common_params.h"
-#include "scenarios/stop_signals.h"
 #include "scenarios/specimen.h"
+#include "scenarios/stop_signals.h"
 
 #include <fmt/format.h>
 
@@ -113,9 +113,12 @@ std::vector<ParamSpec> oedometerParams() {
       numberParam("numerics.strain_tolerance", "",
                   "equilibrium: strain increment / accumulated strain", d.relax.strain_tolerance,
                   1e-9, 1.0),
-      numberParam("numerics.force_tolerance", "",
-                  "equilibrium: platen force imbalance / applied, averaged over a check interval",
+      numberParam("numerics.force_tolerance", "", "equilibrium: platen force imbalance / applied",
                   d.relax.force_tolerance, 1e-9, 1.0),
+      flagParam("numerics.average_platen_force",
+                "equilibrium: test the platen force averaged over a check interval, not the "
+                "last step's (the reference profile always does)",
+                d.relax.average_platen_force),
       numberParam("numerics.motion_tolerance", "",
                   "equilibrium: largest motion of a load-bearing body over a check interval / "
                   "smallest cell radius (0: not checked)",
@@ -438,7 +441,6 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
   if (result.particles == 0 || result.creep.empty())
     throw std::runtime_error("the specimen has no particles: nothing to test");
 
-
   if (def.probe_defect) {
     CsvTable defect({"event", "relaxation", "rounds", "steps", "reference_steps", "event_strain",
                      "reference_strain", "top1pct_Ke_change_median", "top1pct_Ke_change_max",
@@ -608,6 +610,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   relax.strain_tolerance = p.number("numerics.strain_tolerance");
   relax.force_tolerance = p.number("numerics.force_tolerance");
   relax.motion_tolerance = p.number("numerics.motion_tolerance");
+  relax.average_platen_force = p.flag("numerics.average_platen_force");
   relax.check_every = int(p.integer("numerics.check_every"));
   relax.max_settle_steps = int(p.integer("numerics.max_settle_steps"));
   relax.imbalance_tolerance = p.number("numerics.imbalance_tolerance");
