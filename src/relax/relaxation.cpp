@@ -150,7 +150,8 @@ RelaxReport Relaxer::settleAll() {
     // One step's contact impulses scatter by about 1 % around the load (the
     // solver's iterations do not converge them); their mean over the interval
     // is the platen's momentum balance.
-    carried_sum_N += boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
+    if (def_.average_platen_force)
+      carried_sum_N += boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
     if (report.steps % def_.check_every != 0) continue;
     const double carried_N = def_.average_platen_force
                                  ? carried_sum_N / def_.check_every
