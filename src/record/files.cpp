@@ -58,6 +58,16 @@ CsvTable &CsvTable::add(const std::string &value) {
   return *this;
 }
 
+nlohmann::json readJsonOrNull(const std::string &path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception &) {
+    return nullptr;
+  }
+}
+
 std::string csvCell(const std::string &text) {
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
   std::string quoted = "\"";

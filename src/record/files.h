@@ -15,6 +15,8 @@ namespace rc {
 /// device"); path.tmp is removed then, and path is as it was.
 void writeFileAtomic(const std::string &path, const std::string &content);
 void writeJson(const std::string &path, const nlohmann::json &value);
+/// The JSON in path, or null if it cannot be read or is not JSON.
+nlohmann::json readJsonOrNull(const std::string &path);
 
 /// A text cell for a CSV file: as is, or quoted ("" for a quote) if it holds
 /// a comma, a quote or a newline.

@@ -41,16 +41,6 @@ const std::vector<FigureSource> &figureSources() {
   return sources;
 }
 
-nlohmann::json readJsonFile(const fs::path &path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception &) {
-    return nullptr;
-  }
-}
-
 std::optional<double> numberAt(const nlohmann::json &json, const std::string &pointer) {
   if (!json.is_object()) return std::nullopt;
   const nlohmann::json::json_pointer at(pointer);
@@ -202,7 +192,7 @@ SweepCollection collectSweep(const std::string &out_dir) {
   SweepCollection collection;
   collection.out_dir = out_dir;
   const fs::path index_path = fs::path(out_dir) / "sweep.json";
-  collection.index = readJsonFile(index_path);
+  collection.index = readJsonOrNull(index_path.string());
   if (!collection.index.is_object() || !collection.index.contains("cases"))
     throw ScenarioError(
         fmt::format("{}: no sweep index (run `rockcreep sweep FILE --out {}` first)",
@@ -217,7 +207,7 @@ SweepCollection collectSweep(const std::string &out_dir) {
     for (const auto &[key, value] : entry["parameters"].items())
       one.parameters.emplace_back(key, value.get<std::string>());
     const fs::path dir = fs::path(out_dir) / one.name;
-    const nlohmann::json manifest = readJsonFile(dir / "manifest.json");
+    const nlohmann::json manifest = readJsonOrNull((dir / "manifest.json").string());
     one.status = manifest.is_object() ? manifest.value("status", "running") : "missing";
     if (one.status != "complete") {
       collection.warnings.push_back(
@@ -227,7 +217,8 @@ SweepCollection collectSweep(const std::string &out_dir) {
       std::map<std::string, nlohmann::json> files;
       files["manifest.json"] = manifest;
       for (const FigureSource &source : sources) {
-        if (!files.count(source.file)) files[source.file] = readJsonFile(dir / source.file);
+        if (!files.count(source.file))
+          files[source.file] = readJsonOrNull((dir / source.file).string());
         const nlohmann::json &json = files[source.file];
         if (std::string(source.file) == "creep.csv") {
           one.figures.push_back(lastRowNumber(dir / source.file, source.pointer));

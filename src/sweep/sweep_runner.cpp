@@ -1,5 +1,6 @@
 #include "sweep/sweep_runner.h"
 
+#include "record/files.h"
 #include "scenarios/registry.h"
 
 #include <fmt/format.h>
@@ -30,16 +31,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::json readJsonOrNull(const fs::path &path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception &) {
-    return nullptr;
-  }
-}
-
 // Several array tasks (on several nodes) may write sweep.json at once: each
 // through its own temporary file, renamed (the contents are the same).
 void writeShared(const fs::path &path, const std::string &content) {
@@ -63,7 +54,7 @@ std::string duration(double seconds) {
 
 // A complete case must have been run with the parameters the sweep gives now.
 void checkCompleteCase(const SweepSpec &spec, const SweepCase &one, const fs::path &dir) {
-  const nlohmann::json manifest = readJsonOrNull(dir / "manifest.json");
+  const nlohmann::json manifest = readJsonOrNull((dir / "manifest.json").string());
   std::vector<std::string> overrides = caseOverrides(spec, one);
   overrides.push_back(fmt::format("seed={}", one.seed));
   const nlohmann::json expected =
@@ -137,7 +128,7 @@ pid_t spawnCase(const std::string &program, const SweepSpec &spec, const SweepCa
 } // namespace
 
 std::string caseStatus(const std::string &case_dir) {
-  const nlohmann::json manifest = readJsonOrNull(fs::path(case_dir) / "manifest.json");
+  const nlohmann::json manifest = readJsonOrNull((fs::path(case_dir) / "manifest.json").string());
   if (!manifest.is_object()) return "";
   return manifest.value("status", "");
 }
