@@ -43,6 +43,11 @@ add_library(rockcreep_engine STATIC
   src/scenarios/crush.cpp
   src/scenarios/crush_scenario.cpp
   src/scenarios/oedometer.cpp
+  src/scenarios/oedometer_preparation.cpp
+  src/scenarios/oedometer_equilibrium.cpp
+  src/scenarios/oedometer_state.cpp
+  src/scenarios/oedometer_snapshot.cpp
+  src/scenarios/oedometer_probes.cpp
   src/scenarios/specimen.cpp
   src/scenarios/oedometer_scenario.cpp
   src/scenarios/registry.cpp

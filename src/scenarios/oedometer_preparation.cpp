@@ -1,0 +1,180 @@
+// Before the creep test: the specimen's world (particles, walls, servo platen,
+// time step), its preparation without breakage (deposit or target porosity),
+// and loading to a stress.
+#include "scenarios/oedometer_test.h"
+
+#include "scenarios/specimen.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace rc::detail {
+
+namespace {
+
+constexpr double kPreparationGravity = 100.0; ///< times g while depositing
+/// Held-platen rest after a compaction stopped at the target porosity: no
+/// fragment moves more than this share of the smallest cell radius per step.
+constexpr double kRestMotionRatio = 1e-5;
+
+} // namespace
+
+void OedometerTest::build() {
+  std::vector<PlacedParticle> particles;
+  // region_height_m: top of the region the particles occupy; the platen starts 1 mm above it.
+  double region_height_m = 0.0;
+  if (def_.specimen_in.empty())
+    particles = drawSpecimen(def_, rng_, region_height_m);
+  else
+    particles = readSpecimen(def_, region_height_m);
+
+  const double unit_cell_area = makeCluster("hex61", 1.0, def_.cell_shape).cellArea_m2(); // D = 1 m
+  double solid = 0.0, d_min = 1e300;
+  for (const PlacedParticle &p : particles) {
+    const double d = p.particle.geometry.diameter_m; // the grading's own area formula
+    solid += p.particle.geometry.cellCount() * unit_cell_area * d * d;
+    d_min = std::min(d_min, p.particle.geometry.diameter_m);
+  }
+  result_.solid_area_m2 = solid;
+  min_cell_radius_m_ = cellRadiusForDiameter_m(d_min);
+
+  // Numerical step from the stiffest demand: the smallest particle under the
+  // creep stress (contact force ~ sigma d on a mass ~ rho 0.4 d^2), or gravity.
+  const double smallest_mass = def_.density_kg_per_m3 * 0.4 * d_min * d_min;
+  const double accel = std::max(def_.stress_Pa * d_min / smallest_mass, def_.gravity_m_per_s2);
+  creep_time_step_s_ = std::sqrt(def_.step_ratio * min_cell_radius_m_ / accel);
+  // Preparation: gravity boosted so that deposition takes hundreds of steps.
+  const double prep_accel = std::max(def_.preparation_stress_Pa * d_min / smallest_mass,
+                                     kPreparationGravity * def_.gravity_m_per_s2);
+  const double prep_step_s = std::sqrt(def_.step_ratio * min_cell_radius_m_ / prep_accel);
+
+  WorldDef world_def;
+  world_def.scale.box2d_time_per_second = (1.0 / 60.0) / prep_step_s; // Box2D sees dt = 1/60
+  world_def.gravity_m_per_s2 = Vec2(0.0, -kPreparationGravity * def_.gravity_m_per_s2);
+  world_def.density_kg_per_m3 = def_.density_kg_per_m3;
+  world_def.friction = def_.preparation_friction;
+  world_def.time_step_s = prep_step_s;
+  world_def.linear_damping_per_s = world_def.angular_damping_per_s =
+      def_.preparation_damping_per_step / prep_step_s;
+  world_def.velocity_iterations = def_.velocity_iterations;
+  world_def.position_iterations = def_.position_iterations;
+  world_ = std::make_unique<World>(world_def);
+  for (PlacedParticle &p : particles) {
+    bond_offset_.push_back(int(drawn_half_length_m_.size()));
+    drawn_half_length_m_.insert(drawn_half_length_m_.end(), p.particle.crack_half_length_m.begin(),
+                                p.particle.crack_half_length_m.end());
+    result_.cells += p.particle.geometry.cellCount();
+    world_->addParticle(std::move(p.particle), p.pose);
+  }
+  result_.particles = int(particles.size());
+
+  // Box: fixed smooth walls and bottom platen, servo-controlled top platen.
+  const double W = def_.width_m;
+  const double wall = 0.05, height = region_height_m * 1.5 + 0.1;
+  world_->addBoundary({-wall / 2, height / 2 - 0.05}, {wall / 2, height / 2}, BoundaryMotion::fixed,
+                      def_.wall_friction);
+  world_->addBoundary({W + wall / 2, height / 2 - 0.05}, {wall / 2, height / 2},
+                      BoundaryMotion::fixed, def_.wall_friction);
+  world_->addBoundary({W / 2, -wall / 2}, {W / 2 + wall, wall / 2}, BoundaryMotion::fixed,
+                      def_.wall_friction);
+  bottom_surface_y_m_ = 0.0;
+  top_half_thickness_m_ = 0.01;
+  // Slightly narrower than the box, so the platen never rubs the walls.
+  const double specimen_mass = def_.density_kg_per_m3 * solid;
+  top_ = world_->addBoundary({W / 2, region_height_m + 1e-3 + top_half_thickness_m_},
+                             {W / 2 - 2.5e-4, top_half_thickness_m_},
+                             BoundaryMotion::force_controlled, def_.wall_friction, specimen_mass);
+  makeRelaxers();
+}
+
+long OedometerTest::prepare() {
+  // Deposit under boosted gravity at the preparation stress, no breakage; the
+  // platen's own weight counts in the stress it applies.
+  const auto start = Clock::now();
+  const double weight_N = world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2;
+  applied_force_N_ = def_.preparation_stress_Pa * def_.width_m;
+  result_.preparation_end_stress_Pa = def_.preparation_stress_Pa;
+  long steps = 0;
+  bool held = false; // the platen held at the target height
+  if (def_.specimen_in.empty() && def_.preparation == Preparation::target_porosity) {
+    // The paper's compaction to the target: the gap where the solid fills
+    // (1 - n) of the box, reached while the packing still moves; a packing at
+    // rest above it is pushed harder, as the paper moves its plates.
+    const double target_gap_m =
+        result_.solid_area_m2 / (def_.width_m * (1.0 - def_.target_porosity));
+    double stress_Pa = def_.preparation_stress_Pa;
+    for (;;) {
+      applied_force_N_ = stress_Pa * def_.width_m;
+      world_->setBoundaryForce(top_, -(applied_force_N_ - kPreparationGravity * weight_N));
+      relaxer_->setAppliedForce(applied_force_N_);
+      relaxer_->setReferenceHeight(0.0);
+      const RelaxReport report = relaxer_->settleAll([&] { return gap_m() <= target_gap_m; });
+      steps += report.steps;
+      result_.preparation_end_stress_Pa = stress_Pa;
+      if (report.stopped || stress_Pa >= def_.stress_Pa) break;
+      stress_Pa = std::min(2.0 * stress_Pa, def_.stress_Pa);
+    }
+    held = gap_m() <= target_gap_m;
+    if (!held)
+      fmt::print(stderr,
+                 "warning: preparation: porosity {:.4f} at {:g} Pa, above sample.porosity = {:g}: "
+                 "the target needs more compaction than the creep stress gives (lower "
+                 "sample.preparation_friction)\n",
+                 1.0 - result_.solid_area_m2 / (def_.width_m * gap_m()),
+                 result_.preparation_end_stress_Pa, def_.target_porosity);
+  } else if (def_.specimen_in.empty()) { // a saved specimen is deposited already
+    world_->setBoundaryForce(top_, -(applied_force_N_ - kPreparationGravity * weight_N));
+    steps += settleEquilibrium(*relaxer_);
+  }
+  world_->setGravity(Vec2(0.0, -def_.gravity_m_per_s2));
+  world_->setTimeStep(world_->def().time_step_s, def_.damping_per_step / world_->def().time_step_s);
+  world_->setFragmentFriction(def_.friction);
+  if (held) {
+    // The platen stays where the porosity is the target (stopped compaction,
+    // not an equilibrium at a stress) while the particles come to rest under g.
+    std::vector<char> held_boundary(world_->boundaryCount(), 0);
+    held_boundary[top_] = 1;
+    world_->hold({}, held_boundary);
+    for (long rest = 0; rest < def_.relax.max_settle_steps; ++rest) {
+      world_->step();
+      ++steps;
+      if (rest % def_.relax.check_every == 0 &&
+          world_->maxStepMotionRatio(min_cell_radius_m_) < kRestMotionRatio)
+        break;
+    }
+  } else {
+    applied_force_N_ = def_.preparation_stress_Pa * def_.width_m;
+    world_->setBoundaryForce(top_, -(applied_force_N_ - weight_N));
+    steps += settleEquilibrium(*relaxer_);
+  }
+  result_.initial_height_m = gap_m();
+  if (!held) { // held: the platen carries no servo load
+    const std::vector<ContactPoint> contacts =
+        contactForces(def_.bond_load, *world_, world_->contacts(), def_.contact,
+                      def_.fragment_compliance ? &bond_loads_ : nullptr);
+    result_.preparation_elastic_m =
+        platenElastic_m(contacts, bond_loads_.solve(*world_, contacts, 1.0, 1.0));
+  }
+  result_.preparation_porosity =
+      1.0 - result_.solid_area_m2 / (def_.width_m * result_.initial_height_m);
+  result_.fragments_prepared = fragmentRecords(*world_);
+  if (!def_.specimen_out.empty())
+    writeSpecimen(*world_, def_.specimen_out, def_.width_m, def_.cell_shape,
+                  world_->boundaryPosition_m(top_).y() - top_half_thickness_m_);
+  if (held) world_->hold({}, {}); // loading moves the platen again
+  world_->setTimeStep(creep_time_step_s_, def_.damping_per_step / creep_time_step_s_);
+  result_.preparation_steps = steps;
+  result_.preparation_time_s = secondsSince(start);
+  return steps;
+}
+
+long OedometerTest::loadTo(double stress_Pa) {
+  const double weight_N = world_->boundaryMass_kg(top_) * def_.gravity_m_per_s2;
+  applied_force_N_ = stress_Pa * def_.width_m;
+  world_->setBoundaryForce(top_, -(applied_force_N_ - weight_N));
+  return settleEquilibrium(*loading_relaxer_);
+}
+
+} // namespace rc::detail
