@@ -50,6 +50,8 @@ add_library(rockcreep_engine STATIC
   src/scenarios/oedometer_probes.cpp
   src/scenarios/specimen.cpp
   src/scenarios/oedometer_scenario.cpp
+  src/scenarios/oedometer_params.cpp
+  src/scenarios/oedometer_outputs.cpp
   src/scenarios/registry.cpp
   src/scenarios/stop_signals.cpp
   src/record/files.cpp

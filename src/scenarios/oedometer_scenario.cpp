@@ -1,12 +1,16 @@
+// The oedometer_creep scenario kind's front end: one run or its resumption
+// with streamed tables, checkpoints and stop signals, summary.json at the end,
+// `analyze` of a finished run, and the checks before a run. Its parameters are
+// in oedometer_params.cpp, the files it writes in oedometer_outputs.cpp.
 #include "scenarios/oedometer_scenario.h"
 
-#include "analysis/creep_laws.h"
-#include "analysis/weibull.h"
 #include "record/csv_read.h"
 #include "record/files.h"
 #include "record/snapshot_tables.h"
 #include "record/state_io.h"
 #include "scenarios/common_params.h"
+#include "scenarios/oedometer_outputs.h"
+#include "scenarios/oedometer_params.h"
 #include "scenarios/specimen.h"
 #include "scenarios/stop_signals.h"
 
@@ -18,282 +22,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <numbers>
 #include <optional>
-#include <sstream>
 #include <unistd.h>
 
 namespace rc {
 
 namespace {
-
-OedometerDef tableOneDefaults() {
-  OedometerDef d;
-  d.crack.max_length_ratio_A = 0.1;
-  d.crack.length_ratio_sd_s = 0.05;
-  d.crack.toughness_Pa_sqrt_m = 0.5e6;  // Table 1 (the text says 1.0 for limestone)
-  d.crack.threshold_Pa_sqrt_m = 0.15e6; // Table 1 (text: 0.3 K_c)
-  d.crack.charles_velocity_m_per_s = 0.1;
-  d.crack.charles_exponent_n = 25.0;
-  return d;
-}
-
-std::vector<ParamSpec> oedometerParams() {
-  const OedometerDef d = tableOneDefaults();
-  std::vector<ParamSpec> specs = {
-      numberParam("sample.width_m", "m", "specimen width", d.width_m, 1e-3, 100.0),
-      numberParam("sample.height_m", "m", "specimen height at the target porosity", d.height_m,
-                  1e-3, 100.0),
-      numberParam("sample.scale", "",
-                  "scale of the specimen and of every particle: multiplies sample.width_m, "
-                  "sample.height_m and the grading's sizes (crack.A and crack.s are ratios, so "
-                  "crack lengths scale with the particles; the paper's Sect. 6)",
-                  1.0, 1e-3, 1e3),
-      choiceParam("sample.grading_csv",
-                  "grading (size_m, percent_passing), relative to the scenario file",
-                  "../data/grading_5_40mm.csv", {}),
-      choiceParam("sample.shapes", "comma-separated cluster shapes, equal shares by number",
-                  "a,b,c,d", {}),
-      choiceParam("sample.cell_shape", "cell shape", toString(d.cell_shape), {"hexagon", "disk"}),
-      choiceParam(
-          "sample.specimen_in",
-          "a prepared specimen (specimen.json of an earlier run) to start from, relative to the "
-          "scenario file; empty: draw and deposit a new one",
-          "", {}),
-      integerParam("sample.max_cells",
-                   "refuse a grading that would make more cells than this in the specimen "
-                   "(memory, time; the default specimen has about 17,000)",
-                   1000000, 1, 1e9),
-      numberParam("sample.porosity", "", "target porosity: sets the solid area (1 - n) W H",
-                  d.target_porosity, 0.01, 0.9),
-      numberParam("sample.density_kg_per_m3", "kg/m^3", "solid density (specific gravity 2.64)",
-                  d.density_kg_per_m3, 1.0, 1e5),
-      numberParam("sample.gravity_m_per_s2", "m/s^2", "gravity", d.gravity_m_per_s2, 0.0, 1e3),
-      numberParam("sample.preparation_stress_Pa", "Pa", "platen stress during preparation",
-                  d.preparation_stress_Pa, 1.0, 1e9),
-      numberParam("sample.preparation_friction", "", "fragment friction during deposition",
-                  d.preparation_friction, 0.0, 10.0),
-      choiceParam("sample.preparation",
-                  "deposit: settle at sample.preparation_stress_Pa, the porosity is a result; "
-                  "target_porosity: compaction stopped at sample.porosity and the platen held "
-                  "there (the paper's Sect. 5.2), the stress doubled up to test.stress_Pa while "
-                  "the packing rests looser",
-                  toString(d.preparation), {"deposit", "target_porosity"}),
-      numberParam("contact.friction", "", "fragment-fragment friction coefficient", d.friction, 0.0,
-                  10.0),
-      numberParam("contact.wall_friction", "", "wall and platen friction coefficient",
-                  d.wall_friction, 0.0, 10.0),
-      numberParam("test.stress_Pa", "Pa", "vertical creep stress", d.stress_Pa, 1.0, 1e9),
-      numberParam("test.end_time_s", "s", "creep time to stop at", d.end_time_s, 1e-9, 1e20),
-      integerParam("test.max_events", "cap on failed cracks", d.max_events, 1, 1e9),
-      flagParam("test.elastic_strain",
-                "add the platen's elastic displacement (Clapeyron: contact and bond springs; "
-                "always in the elastic_strain column) to axial_strain; false: rigid "
-                "rearrangement only (default: it falls during creep, README)",
-                d.elastic_strain),
-      numberParam("test.local_breakage_max_fraction", "",
-                  "chip (local breakage) if the smallest piece holds at most this share of cells",
-                  d.local_breakage_max_fraction, 0.0, 0.5),
-      flagParam("output.vtk", "write VTK snapshots (initial, prepared, loaded, final)", true),
-      flagParam("output.save_specimen", "write the prepared specimen as specimen.json", true),
-      integerParam("output.vtk_every_events", "also a snapshot every this many failures (0: none)",
-                   0, 0, 1e9),
-      flagParam("output.tables", "write fragments.csv and bonds.csv of every snapshot", true),
-      choiceParam("output.sieve_size",
-                  "2D sieve size of a fragment: equivalent_diameter sqrt(4 A / pi) or min_feret "
-                  "(narrowest caliper width)",
-                  "equivalent_diameter", {"equivalent_diameter", "min_feret"}),
-      numberParam("analysis.lambda_window_start_s", "s",
-                  "start of the fixed window of lambda_t_fitted_window and "
-                  "lambda_t_window_secant (creep time)",
-                  1.0, 1e-9, 1e20),
-      numberParam("analysis.lambda_window_end_s", "s",
-                  "end of that window (cut to the run's end if creep could go on after it)", 1e10,
-                  1e-9, 1e20),
-      choiceParam(
-          "crack.parameter_set",
-          "table1: K_c, K_0 from crack.* (Table 1: 0.5, 0.15 MPa m^0.5); text: the paper's text, "
-          "K_c = 1.0, K_0 = 0.3 K_c MPa m^0.5 (overrides crack.toughness/threshold)",
-          "table1", {"table1", "text"}),
-      numberParam("numerics.step_ratio", "", "a dt^2 / r_min at the creep stress", d.step_ratio,
-                  1e-8, 0.1),
-      numberParam("numerics.preparation_damping_per_step", "",
-                  "velocity lost per step while depositing", d.preparation_damping_per_step, 0.0,
-                  0.9),
-      numberParam("numerics.damping_per_step", "", "velocity lost per step", d.damping_per_step,
-                  0.0, 0.9),
-      choiceParam("numerics.profile",
-                  "default: the whole specimen settles after every failure (the paper's "
-                  "strain criterion and the platen force); fast: the strain criterion alone, "
-                  "tested every check_every / 2 steps (about 4x fewer steps; same creep strain "
-                  "and lambda_t, more failures than the reference: README); admissible: no "
-                  "settle where the min-energy solve balances every load-bearing body, else as "
-                  "default; reference: as default with tolerances / 10, the platen force "
-                  "averaged, bodies at rest, step cap x 5",
-                  "default", {"default", "fast", "admissible", "reference"}),
-      numberParam("numerics.strain_tolerance", "",
-                  "equilibrium: strain increment / accumulated strain", d.relax.strain_tolerance,
-                  1e-9, 1.0),
-      numberParam("numerics.force_tolerance", "", "equilibrium: platen force imbalance / applied",
-                  d.relax.force_tolerance, 1e-9, 1.0),
-      flagParam("numerics.average_platen_force",
-                "equilibrium: test the platen force averaged over a check interval, not the "
-                "last step's (the reference profile always does)",
-                d.relax.average_platen_force),
-      numberParam("numerics.motion_tolerance", "",
-                  "equilibrium: largest motion of a load-bearing body over a check interval / "
-                  "smallest cell radius (0: not checked)",
-                  d.relax.motion_tolerance, 0.0, 1e3),
-      integerParam("numerics.check_every", "steps between equilibrium checks", d.relax.check_every,
-                   1, 1e6),
-      integerParam("numerics.max_settle_steps", "step cap per equilibrium (warned)",
-                   d.relax.max_settle_steps, 10, 1e9),
-      flagParam("numerics.defect_probe",
-                "bench: after every failure's relaxation settle on with the reference criteria "
-                "and write what still changes to defect.csv (changes the run)",
-                false),
-      numberParam("numerics.imbalance_tolerance", "",
-                  "a body is balanced if the min-energy imbalance is below this times stress x "
-                  "its particle diameter",
-                  d.relax.imbalance_tolerance, 1e-12, 1.0),
-      numberParam("numerics.neighbourhood_diameters", "",
-                  "admissible profile: fragments within this many particle diameters of an "
-                  "unbalanced body relax with it",
-                  d.relax.neighbourhood_diameters, 0.0, 1e3),
-      integerParam(
-          "numerics.neighbourhood_rounds",
-          "admissible profile: neighbourhood settles (others held) before a whole-specimen "
-          "one; 0: none",
-          d.relax.max_rounds, 0, 100),
-      integerParam("checkpoint.every_failures",
-                   "write checkpoint.bin at the first event boundary after this many failures "
-                   "since the last (0: not by count); results do not depend on it",
-                   100, 0, 1e9),
-      numberParam("checkpoint.every_minutes", "min",
-                  "and at the first boundary this many minutes of wall time after the last (0: "
-                  "not by time)",
-                  5.0, 0.0, 1e6),
-      integerParam("numerics.velocity_iterations", "Box2D velocity iterations",
-                   d.velocity_iterations, 1, 10000),
-      integerParam("numerics.position_iterations", "Box2D position iterations",
-                   d.position_iterations, 1, 10000),
-  };
-  for (const auto &block :
-       {crackParamSpecs(d.crack),
-        stiffnessParamSpecs(d.bond, d.contact, d.bond_load, d.fragment_compliance)})
-    specs.insert(specs.end(), block.begin(), block.end());
-  return specs;
-}
-
-std::vector<std::string> splitList(const std::string &text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  for (std::string item; std::getline(stream, item, ',');)
-    if (!item.empty()) items.push_back(item);
-  return items;
-}
-
-// Raw curve: percent passing at every distinct piece size.
-void writeRawPsd(std::vector<SizedPiece> pieces, const std::string &path) {
-  std::sort(pieces.begin(), pieces.end(),
-            [](const SizedPiece &a, const SizedPiece &b) { return a.size_m < b.size_m; });
-  std::vector<double> sizes;
-  for (const SizedPiece &p : pieces)
-    if (sizes.empty() || p.size_m > sizes.back()) sizes.push_back(p.size_m);
-  const std::vector<double> passing = percentPassing(pieces, sizes);
-  CsvTable table({"size_m", "percent_passing"});
-  for (std::size_t k = 0; k < sizes.size(); ++k) table.row().add(sizes[k]).add(passing[k]);
-  table.write(path);
-}
-
-nlohmann::json measuresJson(const GradingMeasures &g) {
-  return {{"D10_m", g.d10_m}, {"D30_m", g.d30_m},   {"D50_m", g.d50_m},
-          {"D60_m", g.d60_m}, {"Cu", g.uniformity}, {"Cc", g.curvature}};
-}
-
-// psd_initial.csv, psd_final.csv (raw sizes), psd_sieves.csv (standard
-// sieves) from the fragments after preparation and at the end; returns the
-// measures for summary.json.
-nlohmann::json writePsdOutputs(const std::filesystem::path &out,
-                               const std::vector<FragmentRecord> &prepared,
-                               const std::vector<FragmentRecord> &final, SieveSize sieve) {
-  const std::vector<SizedPiece> before = sievedPieces(prepared, sieve),
-                                after = sievedPieces(final, sieve);
-  writeRawPsd(before, (out / "psd_initial.csv").string());
-  writeRawPsd(after, (out / "psd_final.csv").string());
-  const std::vector<double> &sieves = standardSieves_m();
-  const std::vector<double> passing_before = percentPassing(before, sieves),
-                            passing_after = percentPassing(after, sieves);
-  CsvTable table({"sieve_m", "percent_passing_initial", "percent_passing_final"});
-  for (std::size_t k = 0; k < sieves.size(); ++k)
-    table.row().add(sieves[k]).add(passing_before[k]).add(passing_after[k]);
-  table.write((out / "psd_sieves.csv").string());
-  const GradingMeasures initial = gradingMeasures(before), at_end = gradingMeasures(after);
-  return {{"sieve_size", toString(sieve)},
-          {"size_measure", sieve == SieveSize::min_feret
-                               ? "minimum Feret width of each fragment (narrowest caliper opening)"
-                               : "equivalent-circle diameter sqrt(4 A / pi) of each fragment"},
-          {"D50_initial_m", initial.d50_m},
-          {"D50_final_m", at_end.d50_m},
-          {"initial", measuresJson(initial)},
-          {"final", measuresJson(at_end)},
-          {"breakage",
-           {{"hardin_Br", hardinRelativeBreakage(before, after)},
-            {"hardin_Bp_initial", hardinBreakagePotential(before)},
-            {"marsal_Bg_percent", marsalBreakage(before, after, sieves)},
-            {"definition", "hardin_Br: Hardin (1985) relative breakage, (B_p before - B_p after) / "
-                           "B_p before, B_p = mass mean of log10(d / 0.074 mm); marsal_Bg_percent: "
-                           "Marsal (1967), sum of positive differences of the percent retained on "
-                           "the standard sieves of psd_sieves.csv"}}}};
-}
-
-CsvTable creepTable() {
-  return CsvTable({"time_s", "steps", "axial_strain", "porosity", "kind", "bonds_broken",
-                   "fragments", "clusters_broken", "subcritical_cracks", "critical_cracks",
-                   "platen_stress_Pa", "max_overlap_m", "rigid_strain", "elastic_strain"});
-}
-
-CsvTable eventsTable() {
-  return CsvTable({"time_s", "particle", "bond", "bond_x_m", "bond_y_m", "K_I_Pa_sqrt_m",
-                   "K_II_Pa_sqrt_m", "theta0_deg", "Ke_over_Kc", "drawn_half_length_m",
-                   "half_length_m", "kind", "pattern", "pieces"});
-}
-
-void addRow(CsvTable &table, const CreepRow &r) {
-  table.row()
-      .add(r.time_s)
-      .add((long long)r.steps)
-      .add(r.axial_strain)
-      .add(r.porosity)
-      .add(r.kind)
-      .add(r.bonds_broken)
-      .add(r.fragments)
-      .add(r.clusters_broken)
-      .add(r.subcritical_cracks)
-      .add(r.critical_cracks)
-      .add(r.platen_stress_Pa)
-      .add(r.max_overlap_m)
-      .add(r.rigid_strain)
-      .add(r.elastic_strain);
-}
-
-void addRow(CsvTable &table, const FailureRow &f) {
-  table.row()
-      .add(f.time_s)
-      .add(f.particle)
-      .add(f.bond)
-      .add(f.bond_point_m.x())
-      .add(f.bond_point_m.y())
-      .add(f.k.mode_I)
-      .add(f.k.mode_II)
-      .add(f.kink_angle_rad * 180.0 / std::numbers::pi)
-      .add(f.ke_over_kc)
-      .add(f.drawn_half_length_m)
-      .add(f.half_length_m)
-      .add(f.kind)
-      .add(f.pattern)
-      .add(f.pieces);
-}
 
 // checkpoint.bin: what the run was (its parameters and seed, so a resume can
 // tell it belongs here), how long creep.csv and events.csv were, the state.
@@ -306,35 +40,6 @@ struct Checkpoint {
 };
 template <class A> void serialize(A &a, Checkpoint &c) {
   a(c.run, c.creep_rows, c.creep_bytes, c.event_rows, c.event_bytes, c.state);
-}
-
-// The lambda_t figures of summary.json; a definition that is undefined for
-// this curve is null.
-void writeCompressibilityIndex(const CompressibilityIndex &index, nlohmann::json &summary) {
-  auto orNull = [](bool defined, double value) {
-    return defined ? nlohmann::json(value) : nlohmann::json(nullptr);
-  };
-  summary["lambda_t"] = orNull(index.defined, index.lambda_t);
-  summary["lambda_t_definition"] =
-      "(strain(t2) - strain(t1)) / ln(t2/t1), Eq. 14; t1 = first subcritical failure, "
-      "strain(t1) after it; t2 = end";
-  summary["lambda_t_t1_s"] = index.t1_s;
-  summary["lambda_t_t2_s"] = index.t2_s;
-  summary["lambda_t_fitted_slope"] = index.fitted_slope;
-  summary["lambda_t_paper_t1"] = orNull(index.paper_defined, index.lambda_t_paper_t1);
-  summary["lambda_t_paper_t1_s"] = index.paper_t1_s;
-  summary["lambda_t_fitted_window"] = orNull(index.window_defined, index.lambda_t_fitted_window);
-  summary["lambda_t_window_secant"] = orNull(index.window_defined, index.lambda_t_window_secant);
-  summary["lambda_t_window_s"] = {index.window_start_s, index.window_end_s};
-  summary["lambda_t_definitions"] = {
-      {"lambda_t_paper_t1", "(strain(t2) - instantaneous strain) / ln(t2/t1), Eq. 14; t1 = "
-                            "first time the strain rises above the instantaneous strain"},
-      {"lambda_t_fitted_window", "least-squares slope of strain on ln t over lambda_t_window_s, "
-                                 "ln t uniformly weighted, exact on the step curve"},
-      {"lambda_t_window_secant", "(strain(t_b) - strain(t_a)) / ln(t_b/t_a), Eq. 14 with t1, t2 "
-                                 "the ends of lambda_t_window_s"},
-      {"lambda_t_fitted_slope", "least squares of strain on ln t over the subcritical failures "
-                                "and the end"}};
 }
 
 // The window of the fixed-window lambda_t definitions from the manifest's
@@ -420,8 +125,8 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
     events_file = LineAppender::cutTo(events_path, resumed.event_bytes);
   } else {
     fs::remove(checkpoint_path); // a checkpoint is of this run only
-    creep_file = LineAppender::create(creep_path, creepTable().headerText());
-    events_file = LineAppender::create(events_path, eventsTable().headerText());
+    creep_file = LineAppender::create(creep_path, detail::creepTable().headerText());
+    events_file = LineAppender::create(events_path, detail::eventsTable().headerText());
   }
 
   // Progress: one updating line on a terminal, plain lines every 10 s otherwise.
@@ -460,9 +165,9 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
   };
   std::uint64_t creep_rows = resumed.creep_rows, event_rows = resumed.event_rows;
   hooks.rows = [&](const std::vector<FailureRow> &failures, const CreepRow &row) {
-    CsvTable events = eventsTable(), creep = creepTable();
-    for (const FailureRow &f : failures) addRow(events, f);
-    addRow(creep, row);
+    CsvTable events = detail::eventsTable(), creep = detail::creepTable();
+    for (const FailureRow &f : failures) detail::addRow(events, f);
+    detail::addRow(creep, row);
     events_file->append(events.rowsText());
     creep_file->append(creep.rowsText());
     event_rows += failures.size();
@@ -545,27 +250,7 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
   if (result.particles == 0 || result.creep.empty())
     throw std::runtime_error("the specimen has no particles: nothing to test");
 
-  if (def.probe_defect) {
-    CsvTable defect({"event", "relaxation", "rounds", "steps", "reference_steps", "event_strain",
-                     "reference_strain", "top1pct_Ke_change_median", "top1pct_Ke_change_max",
-                     "next_life_change_decades"});
-    for (const DefectRow &d : result.defects)
-      defect.row()
-          .add(d.event)
-          .add(d.skipped  ? "no_settle"
-               : d.global ? "whole_specimen"
-               : d.rounds ? "neighbourhood"
-                          : "whole_specimen")
-          .add(d.rounds)
-          .add((long long)d.steps)
-          .add((long long)d.reference_steps)
-          .add(d.event_strain)
-          .add(d.reference_strain)
-          .add(d.top_ke_change_median)
-          .add(d.top_ke_change_max)
-          .add(d.next_life_change_decades);
-    defect.write((out / "defect.csv").string());
-  }
+  if (def.probe_defect) detail::writeDefectCsv(result.defects, (out / "defect.csv").string());
 
   const auto [window_start_s, window_end_s] = lambdaWindow_s(context.params.toJson());
   const CompressibilityIndex index = compressibilityIndex(result, window_start_s, window_end_s);
@@ -593,7 +278,7 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
   summary["final_strain"] = result.final_strain;
   summary["end_time_s"] = result.end_time_s;
   summary["stop_reason"] = result.stop_reason;
-  writeCompressibilityIndex(index, summary);
+  detail::writeCompressibilityIndex(index, summary);
   summary["failures"] = {{"critical", critical},
                          {"subcritical", subcritical},
                          {"vertex_chip", local},
@@ -634,8 +319,8 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
       {"checkpoints", checkpoint_s},
       {"checkpoints_written", checkpoints_written},
       {"checkpoint_bytes", checkpoint_bytes}};
-  summary["psd"] =
-      writePsdOutputs(out, result.fragments_prepared, result.fragments_final, def.sieve_size);
+  summary["psd"] = detail::writePsdOutputs(out, result.fragments_prepared, result.fragments_final,
+                                           def.sieve_size);
   writeJson((out / "summary.json").string(), summary);
   fs::remove(checkpoint_path); // complete: nothing to resume
   // A result with non-finite numbers cannot be trusted: written, but failed.
@@ -674,120 +359,6 @@ void resumeOedometerScenario(const RunContext &context) {
 }
 
 } // namespace
-
-OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
-  OedometerDef d = tableOneDefaults();
-  const double scale = p.number("sample.scale");
-  d.width_m = scale * p.number("sample.width_m");
-  d.height_m = scale * p.number("sample.height_m");
-  const std::string grading_file = resolveScenarioPath(scenario_file, p.text("sample.grading_csv"));
-  d.grading = readGradingCsv(grading_file);
-  for (double &size : d.grading.size_m) size *= scale;
-  if (!p.text("sample.specimen_in").empty())
-    d.specimen_in = resolveScenarioPath(scenario_file, p.text("sample.specimen_in"));
-  d.shapes = splitList(p.text("sample.shapes"));
-  for (const std::string &shape : d.shapes)
-    if (std::find(clusterShapeNames().begin(), clusterShapeNames().end(), shape) ==
-        clusterShapeNames().end())
-      throw ScenarioError(fmt::format("key 'sample.shapes': unknown shape '{}'", shape));
-  if (d.shapes.empty()) throw ScenarioError("key 'sample.shapes' names no shape");
-  parseCellShape(p.text("sample.cell_shape"), d.cell_shape);
-  d.target_porosity = p.number("sample.porosity");
-  d.density_kg_per_m3 = p.number("sample.density_kg_per_m3");
-  d.gravity_m_per_s2 = p.number("sample.gravity_m_per_s2");
-  d.preparation_stress_Pa = p.number("sample.preparation_stress_Pa");
-  d.preparation_friction = p.number("sample.preparation_friction");
-  parsePreparation(p.text("sample.preparation"), d.preparation);
-  d.friction = p.number("contact.friction");
-  d.wall_friction = p.number("contact.wall_friction");
-  d.bond = bondStiffnessFrom(p);
-  d.contact = contactStiffnessFrom(p);
-  d.bond_load = bondLoadFrom(p);
-  d.fragment_compliance = p.flag("contact.fragment_compliance");
-  d.elastic_strain = p.flag("test.elastic_strain");
-  d.crack = crackParamsFrom(p);
-  d.vtk_every_events = int(p.integer("output.vtk_every_events"));
-  parseSieveSize(p.text("output.sieve_size"), d.sieve_size);
-  d.stress_Pa = p.number("test.stress_Pa");
-  d.end_time_s = p.number("test.end_time_s");
-  d.max_events = int(p.integer("test.max_events"));
-  d.local_breakage_max_fraction = p.number("test.local_breakage_max_fraction");
-  d.step_ratio = p.number("numerics.step_ratio");
-  d.damping_per_step = p.number("numerics.damping_per_step");
-  d.preparation_damping_per_step = p.number("numerics.preparation_damping_per_step");
-  RelaxDef &relax = d.relax;
-  parseRelaxProfile(p.text("numerics.profile"), relax.profile);
-  relax.strain_tolerance = p.number("numerics.strain_tolerance");
-  relax.force_tolerance = p.number("numerics.force_tolerance");
-  relax.motion_tolerance = p.number("numerics.motion_tolerance");
-  relax.average_platen_force = p.flag("numerics.average_platen_force");
-  relax.check_every = int(p.integer("numerics.check_every"));
-  relax.max_settle_steps = int(p.integer("numerics.max_settle_steps"));
-  relax.imbalance_tolerance = p.number("numerics.imbalance_tolerance");
-  relax.neighbourhood_diameters = p.number("numerics.neighbourhood_diameters");
-  relax.max_rounds = int(p.integer("numerics.neighbourhood_rounds"));
-  d.probe_defect = p.flag("numerics.defect_probe");
-  if (relax.profile == RelaxProfile::reference) relax = referenceOf(relax);
-  d.velocity_iterations = int(p.integer("numerics.velocity_iterations"));
-  d.position_iterations = int(p.integer("numerics.position_iterations"));
-  checkSpecimenPlausible(d, grading_file, p.integer("sample.max_cells"));
-  return d;
-}
-
-CompressibilityIndex compressibilityIndex(const OedometerResult &result, double window_start_s,
-                                          double window_end_s) {
-  // Creep strain starts with the first subcritical failure (t1) and runs to the end (t2).
-  CompressibilityIndex index;
-  std::vector<double> log_t, strain;
-  StepCurve curve; // creep time > 0; before it, the instantaneous strain
-  for (const CreepRow &r : result.creep) {
-    if (!(r.time_s > 0.0)) {
-      curve.strain_before = r.axial_strain;
-      continue;
-    }
-    curve.time_s.push_back(r.time_s);
-    curve.strain.push_back(r.axial_strain);
-    if (r.kind != "subcritical") continue;
-    if (log_t.empty()) {
-      index.t1_s = r.time_s;
-      index.strain_t1 = r.axial_strain;
-    }
-    log_t.push_back(std::log(r.time_s));
-    strain.push_back(r.axial_strain);
-  }
-  index.t2_s = result.end_time_s;
-  index.strain_t2 = result.final_strain;
-
-  // The paper's t1: where the curve leaves the instantaneous strain.
-  for (std::size_t i = 0; i < curve.time_s.size(); ++i)
-    if (curve.strain[i] > curve.strain_before) {
-      index.paper_t1_s = curve.time_s[i];
-      break;
-    }
-  index.paper_defined = index.paper_t1_s > 0.0 && index.t2_s > index.paper_t1_s;
-  if (index.paper_defined)
-    index.lambda_t_paper_t1 =
-        (index.strain_t2 - curve.strain_before) / std::log(index.t2_s / index.paper_t1_s);
-
-  index.window_start_s = window_start_s;
-  index.window_end_s = result.stop_reason == "no subcritical crack"
-                           ? window_end_s
-                           : std::min(window_end_s, result.end_time_s);
-  index.window_defined = index.window_end_s > index.window_start_s;
-  if (index.window_defined) {
-    index.lambda_t_fitted_window = logTimeSlope(curve, index.window_start_s, index.window_end_s);
-    index.lambda_t_window_secant = (curve.at(index.window_end_s) - curve.at(index.window_start_s)) /
-                                   std::log(index.window_end_s / index.window_start_s);
-  }
-
-  index.defined = !log_t.empty() && index.t2_s > index.t1_s;
-  if (!index.defined) return index;
-  index.lambda_t = (index.strain_t2 - index.strain_t1) / std::log(index.t2_s / index.t1_s);
-  log_t.push_back(std::log(index.t2_s));
-  strain.push_back(index.strain_t2);
-  index.fitted_slope = fitLine(log_t, strain).slope;
-  return index;
-}
 
 namespace {
 
@@ -848,7 +419,7 @@ void analyzeOedometer(const std::string &run_dir, const nlohmann::json &manifest
   result.stop_reason = summary.value("stop_reason", "");
   const auto [window_start_s, window_end_s] = lambdaWindow_s(manifest.at("parameters"));
   const CompressibilityIndex index = compressibilityIndex(result, window_start_s, window_end_s);
-  writeCompressibilityIndex(index, summary);
+  detail::writeCompressibilityIndex(index, summary);
 
   // d_max of the specified grading, for runs from before it was recorded.
   if (!summary.contains("grading_max_size_m")) {
@@ -873,19 +444,11 @@ void analyzeOedometer(const std::string &run_dir, const nlohmann::json &manifest
     if (!parseSieveSize(sieve_text, sieve))
       throw ScenarioError(fmt::format(
           "key 'output.sieve_size': '{}' is not equivalent_diameter or min_feret", sieve_text));
-    summary["psd"] = writePsdOutputs(
+    summary["psd"] = detail::writePsdOutputs(
         run_dir, readFragmentsCsv((snapshots / "prepared" / "fragments.csv").string()),
         readFragmentsCsv((snapshots / "final" / "fragments.csv").string()), sieve);
   }
   writeJson(summary_path, summary);
-}
-
-// crack.parameter_set = "text": the paper's text (Sect. 5.2) for limestone,
-// K_c = 1.0 MPa m^0.5 and K_0 = 0.3 K_c (Atkinson and Meredith), instead of Table 1.
-void deriveOedometerParams(ParamSet &params) {
-  if (params.text("crack.parameter_set") != "text") return;
-  params.set("crack.toughness_Pa_sqrt_m", 1.0e6, "crack.parameter_set");
-  params.set("crack.threshold_Pa_sqrt_m", 0.3e6, "crack.parameter_set");
 }
 
 // Before the run directory: the grading, the plausibility of the specimen,
@@ -902,9 +465,9 @@ ScenarioKind oedometerScenarioKind() {
   return {"oedometer_creep",
           "confined specimen under constant vertical stress; event-driven creep of virtual cracks "
           "(paper Sect. 5)",
-          oedometerParams,
+          detail::oedometerParams,
           runOedometerScenario,
-          deriveOedometerParams,
+          detail::deriveOedometerParams,
           analyzeOedometer,
           resumeOedometerScenario,
           checkOedometerInputs,

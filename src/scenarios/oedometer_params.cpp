@@ -1,0 +1,258 @@
+// The oedometer_creep scenario kind's parameters: their specs with the paper's
+// Table 1 as defaults, the values derived from crack.parameter_set, and the
+// OedometerDef that resolved parameters describe.
+#include "scenarios/oedometer_params.h"
+
+#include "scenarios/common_params.h"
+#include "scenarios/oedometer_scenario.h"
+#include "scenarios/specimen.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <sstream>
+
+namespace rc {
+
+namespace {
+
+OedometerDef tableOneDefaults() {
+  OedometerDef d;
+  d.crack.max_length_ratio_A = 0.1;
+  d.crack.length_ratio_sd_s = 0.05;
+  d.crack.toughness_Pa_sqrt_m = 0.5e6;  // Table 1 (the text says 1.0 for limestone)
+  d.crack.threshold_Pa_sqrt_m = 0.15e6; // Table 1 (text: 0.3 K_c)
+  d.crack.charles_velocity_m_per_s = 0.1;
+  d.crack.charles_exponent_n = 25.0;
+  return d;
+}
+
+std::vector<std::string> splitList(const std::string &text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  for (std::string item; std::getline(stream, item, ',');)
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
+
+} // namespace
+
+namespace detail {
+
+std::vector<ParamSpec> oedometerParams() {
+  const OedometerDef d = tableOneDefaults();
+  std::vector<ParamSpec> specs = {
+      numberParam("sample.width_m", "m", "specimen width", d.width_m, 1e-3, 100.0),
+      numberParam("sample.height_m", "m", "specimen height at the target porosity", d.height_m,
+                  1e-3, 100.0),
+      numberParam("sample.scale", "",
+                  "scale of the specimen and of every particle: multiplies sample.width_m, "
+                  "sample.height_m and the grading's sizes (crack.A and crack.s are ratios, so "
+                  "crack lengths scale with the particles; the paper's Sect. 6)",
+                  1.0, 1e-3, 1e3),
+      choiceParam("sample.grading_csv",
+                  "grading (size_m, percent_passing), relative to the scenario file",
+                  "../data/grading_5_40mm.csv", {}),
+      choiceParam("sample.shapes", "comma-separated cluster shapes, equal shares by number",
+                  "a,b,c,d", {}),
+      choiceParam("sample.cell_shape", "cell shape", toString(d.cell_shape), {"hexagon", "disk"}),
+      choiceParam(
+          "sample.specimen_in",
+          "a prepared specimen (specimen.json of an earlier run) to start from, relative to the "
+          "scenario file; empty: draw and deposit a new one",
+          "", {}),
+      integerParam("sample.max_cells",
+                   "refuse a grading that would make more cells than this in the specimen "
+                   "(memory, time; the default specimen has about 17,000)",
+                   1000000, 1, 1e9),
+      numberParam("sample.porosity", "", "target porosity: sets the solid area (1 - n) W H",
+                  d.target_porosity, 0.01, 0.9),
+      numberParam("sample.density_kg_per_m3", "kg/m^3", "solid density (specific gravity 2.64)",
+                  d.density_kg_per_m3, 1.0, 1e5),
+      numberParam("sample.gravity_m_per_s2", "m/s^2", "gravity", d.gravity_m_per_s2, 0.0, 1e3),
+      numberParam("sample.preparation_stress_Pa", "Pa", "platen stress during preparation",
+                  d.preparation_stress_Pa, 1.0, 1e9),
+      numberParam("sample.preparation_friction", "", "fragment friction during deposition",
+                  d.preparation_friction, 0.0, 10.0),
+      choiceParam("sample.preparation",
+                  "deposit: settle at sample.preparation_stress_Pa, the porosity is a result; "
+                  "target_porosity: compaction stopped at sample.porosity and the platen held "
+                  "there (the paper's Sect. 5.2), the stress doubled up to test.stress_Pa while "
+                  "the packing rests looser",
+                  toString(d.preparation), {"deposit", "target_porosity"}),
+      numberParam("contact.friction", "", "fragment-fragment friction coefficient", d.friction, 0.0,
+                  10.0),
+      numberParam("contact.wall_friction", "", "wall and platen friction coefficient",
+                  d.wall_friction, 0.0, 10.0),
+      numberParam("test.stress_Pa", "Pa", "vertical creep stress", d.stress_Pa, 1.0, 1e9),
+      numberParam("test.end_time_s", "s", "creep time to stop at", d.end_time_s, 1e-9, 1e20),
+      integerParam("test.max_events", "cap on failed cracks", d.max_events, 1, 1e9),
+      flagParam("test.elastic_strain",
+                "add the platen's elastic displacement (Clapeyron: contact and bond springs; "
+                "always in the elastic_strain column) to axial_strain; false: rigid "
+                "rearrangement only (default: it falls during creep, README)",
+                d.elastic_strain),
+      numberParam("test.local_breakage_max_fraction", "",
+                  "chip (local breakage) if the smallest piece holds at most this share of cells",
+                  d.local_breakage_max_fraction, 0.0, 0.5),
+      flagParam("output.vtk", "write VTK snapshots (initial, prepared, loaded, final)", true),
+      flagParam("output.save_specimen", "write the prepared specimen as specimen.json", true),
+      integerParam("output.vtk_every_events", "also a snapshot every this many failures (0: none)",
+                   0, 0, 1e9),
+      flagParam("output.tables", "write fragments.csv and bonds.csv of every snapshot", true),
+      choiceParam("output.sieve_size",
+                  "2D sieve size of a fragment: equivalent_diameter sqrt(4 A / pi) or min_feret "
+                  "(narrowest caliper width)",
+                  "equivalent_diameter", {"equivalent_diameter", "min_feret"}),
+      numberParam("analysis.lambda_window_start_s", "s",
+                  "start of the fixed window of lambda_t_fitted_window and "
+                  "lambda_t_window_secant (creep time)",
+                  1.0, 1e-9, 1e20),
+      numberParam("analysis.lambda_window_end_s", "s",
+                  "end of that window (cut to the run's end if creep could go on after it)", 1e10,
+                  1e-9, 1e20),
+      choiceParam(
+          "crack.parameter_set",
+          "table1: K_c, K_0 from crack.* (Table 1: 0.5, 0.15 MPa m^0.5); text: the paper's text, "
+          "K_c = 1.0, K_0 = 0.3 K_c MPa m^0.5 (overrides crack.toughness/threshold)",
+          "table1", {"table1", "text"}),
+      numberParam("numerics.step_ratio", "", "a dt^2 / r_min at the creep stress", d.step_ratio,
+                  1e-8, 0.1),
+      numberParam("numerics.preparation_damping_per_step", "",
+                  "velocity lost per step while depositing", d.preparation_damping_per_step, 0.0,
+                  0.9),
+      numberParam("numerics.damping_per_step", "", "velocity lost per step", d.damping_per_step,
+                  0.0, 0.9),
+      choiceParam("numerics.profile",
+                  "default: the whole specimen settles after every failure (the paper's "
+                  "strain criterion and the platen force); fast: the strain criterion alone, "
+                  "tested every check_every / 2 steps (about 4x fewer steps; same creep strain "
+                  "and lambda_t, more failures than the reference: README); admissible: no "
+                  "settle where the min-energy solve balances every load-bearing body, else as "
+                  "default; reference: as default with tolerances / 10, the platen force "
+                  "averaged, bodies at rest, step cap x 5",
+                  "default", {"default", "fast", "admissible", "reference"}),
+      numberParam("numerics.strain_tolerance", "",
+                  "equilibrium: strain increment / accumulated strain", d.relax.strain_tolerance,
+                  1e-9, 1.0),
+      numberParam("numerics.force_tolerance", "", "equilibrium: platen force imbalance / applied",
+                  d.relax.force_tolerance, 1e-9, 1.0),
+      flagParam("numerics.average_platen_force",
+                "equilibrium: test the platen force averaged over a check interval, not the "
+                "last step's (the reference profile always does)",
+                d.relax.average_platen_force),
+      numberParam("numerics.motion_tolerance", "",
+                  "equilibrium: largest motion of a load-bearing body over a check interval / "
+                  "smallest cell radius (0: not checked)",
+                  d.relax.motion_tolerance, 0.0, 1e3),
+      integerParam("numerics.check_every", "steps between equilibrium checks", d.relax.check_every,
+                   1, 1e6),
+      integerParam("numerics.max_settle_steps", "step cap per equilibrium (warned)",
+                   d.relax.max_settle_steps, 10, 1e9),
+      flagParam("numerics.defect_probe",
+                "bench: after every failure's relaxation settle on with the reference criteria "
+                "and write what still changes to defect.csv (changes the run)",
+                false),
+      numberParam("numerics.imbalance_tolerance", "",
+                  "a body is balanced if the min-energy imbalance is below this times stress x "
+                  "its particle diameter",
+                  d.relax.imbalance_tolerance, 1e-12, 1.0),
+      numberParam("numerics.neighbourhood_diameters", "",
+                  "admissible profile: fragments within this many particle diameters of an "
+                  "unbalanced body relax with it",
+                  d.relax.neighbourhood_diameters, 0.0, 1e3),
+      integerParam(
+          "numerics.neighbourhood_rounds",
+          "admissible profile: neighbourhood settles (others held) before a whole-specimen "
+          "one; 0: none",
+          d.relax.max_rounds, 0, 100),
+      integerParam("checkpoint.every_failures",
+                   "write checkpoint.bin at the first event boundary after this many failures "
+                   "since the last (0: not by count); results do not depend on it",
+                   100, 0, 1e9),
+      numberParam("checkpoint.every_minutes", "min",
+                  "and at the first boundary this many minutes of wall time after the last (0: "
+                  "not by time)",
+                  5.0, 0.0, 1e6),
+      integerParam("numerics.velocity_iterations", "Box2D velocity iterations",
+                   d.velocity_iterations, 1, 10000),
+      integerParam("numerics.position_iterations", "Box2D position iterations",
+                   d.position_iterations, 1, 10000),
+  };
+  for (const auto &block :
+       {crackParamSpecs(d.crack),
+        stiffnessParamSpecs(d.bond, d.contact, d.bond_load, d.fragment_compliance)})
+    specs.insert(specs.end(), block.begin(), block.end());
+  return specs;
+}
+
+// crack.parameter_set = "text": the paper's text (Sect. 5.2) for limestone,
+// K_c = 1.0 MPa m^0.5 and K_0 = 0.3 K_c (Atkinson and Meredith), instead of Table 1.
+void deriveOedometerParams(ParamSet &params) {
+  if (params.text("crack.parameter_set") != "text") return;
+  params.set("crack.toughness_Pa_sqrt_m", 1.0e6, "crack.parameter_set");
+  params.set("crack.threshold_Pa_sqrt_m", 0.3e6, "crack.parameter_set");
+}
+
+} // namespace detail
+
+OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
+  OedometerDef d = tableOneDefaults();
+  const double scale = p.number("sample.scale");
+  d.width_m = scale * p.number("sample.width_m");
+  d.height_m = scale * p.number("sample.height_m");
+  const std::string grading_file = resolveScenarioPath(scenario_file, p.text("sample.grading_csv"));
+  d.grading = readGradingCsv(grading_file);
+  for (double &size : d.grading.size_m) size *= scale;
+  if (!p.text("sample.specimen_in").empty())
+    d.specimen_in = resolveScenarioPath(scenario_file, p.text("sample.specimen_in"));
+  d.shapes = splitList(p.text("sample.shapes"));
+  for (const std::string &shape : d.shapes)
+    if (std::find(clusterShapeNames().begin(), clusterShapeNames().end(), shape) ==
+        clusterShapeNames().end())
+      throw ScenarioError(fmt::format("key 'sample.shapes': unknown shape '{}'", shape));
+  if (d.shapes.empty()) throw ScenarioError("key 'sample.shapes' names no shape");
+  parseCellShape(p.text("sample.cell_shape"), d.cell_shape);
+  d.target_porosity = p.number("sample.porosity");
+  d.density_kg_per_m3 = p.number("sample.density_kg_per_m3");
+  d.gravity_m_per_s2 = p.number("sample.gravity_m_per_s2");
+  d.preparation_stress_Pa = p.number("sample.preparation_stress_Pa");
+  d.preparation_friction = p.number("sample.preparation_friction");
+  parsePreparation(p.text("sample.preparation"), d.preparation);
+  d.friction = p.number("contact.friction");
+  d.wall_friction = p.number("contact.wall_friction");
+  d.bond = bondStiffnessFrom(p);
+  d.contact = contactStiffnessFrom(p);
+  d.bond_load = bondLoadFrom(p);
+  d.fragment_compliance = p.flag("contact.fragment_compliance");
+  d.elastic_strain = p.flag("test.elastic_strain");
+  d.crack = crackParamsFrom(p);
+  d.vtk_every_events = int(p.integer("output.vtk_every_events"));
+  parseSieveSize(p.text("output.sieve_size"), d.sieve_size);
+  d.stress_Pa = p.number("test.stress_Pa");
+  d.end_time_s = p.number("test.end_time_s");
+  d.max_events = int(p.integer("test.max_events"));
+  d.local_breakage_max_fraction = p.number("test.local_breakage_max_fraction");
+  d.step_ratio = p.number("numerics.step_ratio");
+  d.damping_per_step = p.number("numerics.damping_per_step");
+  d.preparation_damping_per_step = p.number("numerics.preparation_damping_per_step");
+  RelaxDef &relax = d.relax;
+  parseRelaxProfile(p.text("numerics.profile"), relax.profile);
+  relax.strain_tolerance = p.number("numerics.strain_tolerance");
+  relax.force_tolerance = p.number("numerics.force_tolerance");
+  relax.motion_tolerance = p.number("numerics.motion_tolerance");
+  relax.average_platen_force = p.flag("numerics.average_platen_force");
+  relax.check_every = int(p.integer("numerics.check_every"));
+  relax.max_settle_steps = int(p.integer("numerics.max_settle_steps"));
+  relax.imbalance_tolerance = p.number("numerics.imbalance_tolerance");
+  relax.neighbourhood_diameters = p.number("numerics.neighbourhood_diameters");
+  relax.max_rounds = int(p.integer("numerics.neighbourhood_rounds"));
+  d.probe_defect = p.flag("numerics.defect_probe");
+  if (relax.profile == RelaxProfile::reference) relax = referenceOf(relax);
+  d.velocity_iterations = int(p.integer("numerics.velocity_iterations"));
+  d.position_iterations = int(p.integer("numerics.position_iterations"));
+  checkSpecimenPlausible(d, grading_file, p.integer("sample.max_cells"));
+  return d;
+}
+
+} // namespace rc
