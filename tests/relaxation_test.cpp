@@ -1,9 +1,12 @@
+#include "fracture/split.h"
 #include "relax/relaxation.h"
 #include "scenarios/oedometer_scenario.h"
 
 #include <gtest/gtest.h>
 
 #include <box2d/b2_settings.h>
+
+#include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
@@ -21,7 +24,7 @@ struct PlatenScene {
   int platen = -1;
   double top_m = 0.0; ///< initial platen surface
 
-  PlatenScene() {
+  explicit PlatenScene(double friction = 0.7) {
     WorldDef def;
     def.gravity_m_per_s2 = Vec2(0.0, -9.81);
     def.time_step_s = 2e-5; // a dt^2 about 0.01 cell radius under the platen load
@@ -38,10 +41,10 @@ struct PlatenScene {
     }
     const double r = particle.geometry.cell_radius_m, lift = 2.0 * r - low; // bottom 1 r up
     world->addParticle(particle, Pose{Vec2(0.0, lift), 0.0});
-    world->addBoundary({0.0, -0.005}, {0.05, 0.005}, BoundaryMotion::fixed, 0.7);
+    world->addBoundary({0.0, -0.005}, {0.05, 0.005}, BoundaryMotion::fixed, friction);
     top_m = lift + high + 2.0 * r;
     platen = world->addBoundary({0.0, top_m + 0.005}, {0.05, 0.005},
-                                BoundaryMotion::force_controlled, 0.7, 0.01);
+                                BoundaryMotion::force_controlled, friction, 0.01);
     world->setBoundaryForce(platen, -(kForce_N - world->boundaryMass_kg(platen) * 9.81));
   }
   PlatenTarget target() const {
@@ -130,15 +133,29 @@ TEST(Relaxation, LeavingTheBoxIsAnError) {
   EXPECT_THROW(relaxer.settleAll(), UnstableError);
 }
 
-// Stress test: a tiny specimen at 8 MPa (cascades of simultaneous failures,
+// Stress test: a tiny specimen at 3-8 MPa (cascades of simultaneous failures,
 // one-cell chips): finite, inside the box, overlaps bounded, balanced platen.
-class HighStress : public testing::TestWithParam<const char *> {};
+// Box2D's rigid contacts keep overlaps near its slop; soft contacts overlap by
+// force / kn, which at 5-8 MPa reaches half a cell radius where a force chain
+// carries the load of this 4-particle-wide specimen (the contact law out of
+// its range: the run stops as unstable, seed 1 at 5 MPa), so they are tested
+// at 3 MPa, 2.6 times the paper's creep stress.
+struct HighStressCase {
+  const char *profile;
+  double stress_Pa;
+  double max_overlap_over_r_min; ///< the contact law's range
+};
+void PrintTo(const HighStressCase &c, std::ostream *os) {
+  *os << c.profile << " at " << c.stress_Pa << " Pa";
+}
+class HighStress : public testing::TestWithParam<HighStressCase> {};
 
 TEST_P(HighStress, SpecimenStaysPhysical) {
   const RunContext context =
       resolveScenario(std::string(ROCKCREEP_SOURCE_DIR) + "/scenarios/oedometer_small.toml",
                       {"sample.width_m=0.035", "sample.height_m=0.035", "test.max_events=40",
-                       "test.stress_Pa=8e6", std::string("numerics.profile=") + GetParam()},
+                       "test.stress_Pa=" + std::to_string(GetParam().stress_Pa),
+                       std::string("numerics.profile=") + GetParam().profile},
                       "/tmp/unused");
   const OedometerDef def = oedometerDef(context.params, context.scenario_file);
   const OedometerResult r = runOedometer(def, 2);
@@ -146,7 +163,7 @@ TEST_P(HighStress, SpecimenStaysPhysical) {
   const double r_min = cellRadiusForDiameter_m(0.005);
   for (const CreepRow &row : r.creep) {
     EXPECT_TRUE(std::isfinite(row.axial_strain));
-    EXPECT_LT(row.max_overlap_m, 0.05 * r_min);
+    EXPECT_LT(row.max_overlap_m, GetParam().max_overlap_over_r_min * r_min);
     // At 8 MPa the default 1.5e8 N/m contact and bond springs compress by
     // 10-16 % (Clapeyron); the min-energy multipliers once gave 150 % on the
     // 200 mm specimen at 1.14 MPa.
@@ -160,7 +177,14 @@ TEST_P(HighStress, SpecimenStaysPhysical) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Relaxation, HighStress, testing::Values("default", "admissible", "fast"));
+INSTANTIATE_TEST_SUITE_P(Relaxation, HighStress,
+                         testing::Values(HighStressCase{"default", 8e6, 0.05},
+                                         HighStressCase{"admissible", 8e6, 0.05},
+                                         HighStressCase{"fast", 8e6, 0.05},
+                                         HighStressCase{"quasi_static", 3e6, 0.5}),
+                         [](const testing::TestParamInfo<HighStressCase> &info) {
+                           return std::string(info.param.profile);
+                         });
 
 // A run whose relaxation goes unstable hands over the state of the last event
 // boundary: the state it was resumed from (the same bytes but for its
@@ -241,4 +265,121 @@ TEST(Relaxation, ElasticDisplacementsDoTheWorkOfTheLoads) {
   minEnergyContactForces(world, world.contacts(), stiffness, &bonds, nullptr, nullptr,
                          &elastic_cells);
   EXPECT_GT(-elastic_cells.boundary_y_m[scene.platen], 1.05 * delta);
+}
+
+namespace {
+// Lever arms (x - the cluster's centre) of the loaded contact points on a boundary.
+std::vector<double> armsOn(const World &world, int boundary) {
+  std::vector<double> arms;
+  const double centre_x = world.fragmentCentre_m(0).x();
+  for (const ContactPoint &c : world.contacts())
+    if ((c.a.boundary == boundary || c.b.boundary == boundary) && c.normal_force_N > 0.0)
+      arms.push_back(c.point_m.x() - centre_x);
+  return arms;
+}
+} // namespace
+
+// The soft-contact equilibrium of one cluster between a floor and a platen,
+// frictionless: both carry the load (the floor the cluster's weight too) to
+// the solver's tolerance, and a doubled load moves the platen by what the
+// contact springs give in closed form. The cluster is a rigid body on two
+// rows of parallel springs at its contact points; the platen's increment dw,
+// the cluster's du (down) and dtheta follow from three linear equations: the
+// platen carries dP, the cluster's vertical forces and moments balance (arms
+// a from its centre; a point's overlap grows by du - dtheta a below, dw - du +
+// dtheta a above), with the arms halfway between the two states. Tolerance
+// 5e-3: the cluster rotates by 3.5 mrad to 7 mrad, which lowers points 9 mm
+// above its centre by (cos 3.5e-3 - cos 7e-3) 9 mm = 1.7e-7 m, a second-order
+// term of 2e-3 of the 7.4e-5 m the linear equations leave out. A second solve at the same load
+// finds nothing to do.
+TEST(QuasiStatic, ClusterBetweenPlatensMatchesItsSprings) {
+  PlatenScene scene(0.0);
+  RelaxDef def = scene.relaxDef();
+  def.profile = RelaxProfile::quasi_static;
+  def.quasi_static_tolerance = 1e-6;
+  Relaxer relaxer(*scene.world, def, scene.target());
+  const RelaxReport first = relaxer.settleAll();
+  ASSERT_TRUE(first.converged);
+  EXPECT_GT(first.iterations, 0);
+  World &world = *scene.world;
+  const int floor = 0;
+  const double P = PlatenScene::kForce_N, weight_N = world.fragmentMass_kg(0) * 9.81;
+  EXPECT_NEAR(platenCarried_N(world.contacts(), scene.platen), P, 2e-6 * P);
+  EXPECT_NEAR(-boundaryContactForce_N(world.contacts(), floor).y(), P + weight_N, 2e-6 * P);
+  for (const ContactPoint &c : world.contacts()) EXPECT_GE(c.normal_force_N, 0.0);
+
+  const RelaxReport again = relaxer.relaxAfterChange();
+  EXPECT_TRUE(again.skipped);
+  EXPECT_EQ(again.iterations, 0);
+
+  const std::vector<double> below_P = armsOn(world, floor), above_P = armsOn(world, scene.platen);
+  ASSERT_GE(below_P.size(), 2u);
+  ASSERT_GE(above_P.size(), 2u);
+  const double y_before = world.boundaryPosition_m(scene.platen).y();
+  relaxer.setAppliedForce(2.0 * P);
+  ASSERT_TRUE(relaxer.relaxAfterChange().converged);
+  const std::vector<double> below_2P = armsOn(world, floor), above_2P = armsOn(world, scene.platen);
+  ASSERT_EQ(above_2P.size(), above_P.size());
+  ASSERT_EQ(below_2P.size(), below_P.size());
+
+  Eigen::Matrix3d K = Eigen::Matrix3d::Zero(); // unknowns dw, du, dtheta
+  for (std::size_t i = 0; i < above_P.size(); ++i) {
+    const double a = 0.5 * (above_P[i] + above_2P[i]); // the rotation moves the arms
+    const Eigen::RowVector3d overlap(1.0, -1.0, a);    // dw - du + dtheta a
+    K.row(0) += overlap;
+    K.row(1) -= overlap;
+    K.row(2) -= a * overlap;
+  }
+  for (std::size_t i = 0; i < below_P.size(); ++i) {
+    const double a = 0.5 * (below_P[i] + below_2P[i]);
+    const Eigen::RowVector3d overlap(0.0, 1.0, -a); // du - dtheta a
+    K.row(1) += overlap;
+    K.row(2) += a * overlap;
+  }
+  const double kn = def.stiffness.normal_N_per_m;
+  const Eigen::Vector3d increment = K.fullPivLu().solve(Eigen::Vector3d(P / kn, 0.0, 0.0));
+  EXPECT_NEAR(y_before - world.boundaryPosition_m(scene.platen).y(), increment(0),
+              5e-3 * increment(0));
+}
+
+// A split leaves its cut faces touching, the bonds' load now on the contact
+// between the pieces. Box2D rests every polygon contact at two skins less its
+// slop (b2_polygonRadius = 2 b2_linearSlop in mm: a 15 um gap between the
+// true surfaces), so it pushes the pieces 15 um apart and the platen up: each
+// failure jacks its neighbours. On soft contacts the cut closes under the
+// load (overlap force / kn) and the platen goes down by the cut's compliance.
+TEST(QuasiStatic, SplitClosesUnderLoadWhereBox2dOpensIt) {
+  for (const RelaxProfile profile : {RelaxProfile::whole, RelaxProfile::quasi_static}) {
+    SCOPED_TRACE(toString(profile));
+    PlatenScene scene;
+    RelaxDef def = scene.relaxDef();
+    def.profile = profile;
+    Relaxer relaxer(*scene.world, def, scene.target());
+    ASSERT_TRUE(relaxer.settleAll().converged);
+    World &world = *scene.world;
+    const Fragment &whole = world.fragments()[0];
+    const SplitResult split = splitAlongLine(world.particle(0).geometry, whole.cells, whole.bonds,
+                                             CrackLine{Vec2(0.0, 0.0005), Vec2(1.0, 0.0)});
+    ASSERT_EQ(split.pieces.size(), 2u);
+    const double platen_before_m = world.boundaryPosition_m(scene.platen).y();
+    world.splitFragment(0, split.pieces);
+    ASSERT_TRUE(relaxer.relaxAfterChange().converged);
+    world.updateContacts();
+    int cut_points = 0;
+    for (const ContactPoint &c : world.contacts()) {
+      if (c.a.fragment < 1 || c.b.fragment < 1) continue;
+      ++cut_points;
+      if (profile == RelaxProfile::whole)
+        EXPECT_NEAR(c.separation_m,
+                    world.def().scale.toMetres(2.0 * b2_polygonRadius - b2_linearSlop), 1e-7);
+      else
+        EXPECT_LT(c.separation_m, 0.0);
+    }
+    EXPECT_GT(cut_points, 4);
+    const double platen_moved_m = world.boundaryPosition_m(scene.platen).y() - platen_before_m;
+    if (profile == RelaxProfile::whole)
+      EXPECT_GT(platen_moved_m, 1e-5);
+    else
+      EXPECT_LT(platen_moved_m, 0.0);
+  }
 }

@@ -9,8 +9,8 @@
 namespace rc {
 
 bool parseBondLoadModel(std::string_view text, BondLoadModel &out) {
-  for (BondLoadModel model :
-       {BondLoadModel::box2d, BondLoadModel::pair_split, BondLoadModel::min_energy})
+  for (BondLoadModel model : {BondLoadModel::box2d, BondLoadModel::pair_split,
+                              BondLoadModel::min_energy, BondLoadModel::soft})
     if (text == toString(model)) {
       out = model;
       return true;
@@ -24,6 +24,8 @@ const char *toString(BondLoadModel model) {
     return "box2d";
   case BondLoadModel::pair_split:
     return "pair_split";
+  case BondLoadModel::soft:
+    return "soft";
   case BondLoadModel::min_energy:
     break;
   }
@@ -203,6 +205,7 @@ std::vector<ContactPoint> contactForces(BondLoadModel model, const World &world,
                                         MinEnergyResult *report) {
   switch (model) {
   case BondLoadModel::box2d:
+  case BondLoadModel::soft: // the world's contact forces as they are
     return contacts;
   case BondLoadModel::pair_split:
     return pairSplitContactForces(contacts);

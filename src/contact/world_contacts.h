@@ -16,7 +16,8 @@ namespace rc {
 enum class BondLoadModel {
   box2d,      ///< Box2D's impulses / dt, as solved (may hold locked-in squeeze)
   pair_split, ///< per body pair: the minimum-norm forces with Box2D's net force and moment
-  min_energy  ///< minimum complementary energy at Box2D's geometry (the default)
+  min_energy, ///< minimum complementary energy at Box2D's geometry (the default)
+  soft        ///< the soft-contact forces of the quasi_static profile's equilibrium, as solved
 };
 bool parseBondLoadModel(std::string_view text, BondLoadModel &out);
 const char *toString(BondLoadModel model);

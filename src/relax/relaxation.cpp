@@ -14,7 +14,8 @@ constexpr double kRattlerLoadRatio =
 
 bool parseRelaxProfile(std::string_view text, RelaxProfile &out) {
   for (RelaxProfile profile :
-       {RelaxProfile::whole, RelaxProfile::admissible, RelaxProfile::reference, RelaxProfile::fast})
+       {RelaxProfile::whole, RelaxProfile::admissible, RelaxProfile::reference, RelaxProfile::fast,
+        RelaxProfile::quasi_static})
     if (text == toString(profile)) {
       out = profile;
       return true;
@@ -30,6 +31,8 @@ const char *toString(RelaxProfile profile) {
     return "reference";
   case RelaxProfile::fast:
     return "fast";
+  case RelaxProfile::quasi_static:
+    return "quasi_static";
   case RelaxProfile::whole:
     break;
   }
@@ -37,7 +40,12 @@ const char *toString(RelaxProfile profile) {
 }
 
 RelaxDef referenceOf(RelaxDef def) {
-  def.profile = RelaxProfile::reference;
+  if (def.profile == RelaxProfile::quasi_static) {
+    def.quasi_static_tolerance /= 10.0;
+    def.quasi_static_max_iterations *= 5;
+  } else {
+    def.profile = RelaxProfile::reference;
+  }
   def.strain_tolerance /= 10.0;
   def.force_tolerance /= 10.0;
   def.motion_tolerance = def.motion_tolerance > 0.0 ? def.motion_tolerance / 10.0 : 1e-3;
@@ -78,21 +86,10 @@ Relaxer::Check Relaxer::unbalanced(bool keep_forces) {
   return check;
 }
 
-double Relaxer::boundingRadius_m(int fragment) const {
-  const Fragment &f = world_.fragments()[fragment];
-  const ClusterGeometry &g = world_.particle(f.particle).geometry;
-  const Pose pose = world_.fragmentPose(fragment);
-  const Vec2 centre = world_.fragmentCentre_m(fragment);
-  double radius = 0.0;
-  for (int cell : f.cells)
-    radius = std::max(radius, (pose.toWorld(g.cell_centres_m[cell]) - centre).norm());
-  return radius + g.cellExtent_m();
-}
-
 void Relaxer::addNeighbourhood(const std::vector<int> &seeds, std::vector<char> &region) const {
   const std::vector<int> alive = world_.aliveFragments();
   std::vector<double> radius(world_.fragments().size(), 0.0);
-  for (int id : alive) radius[id] = boundingRadius_m(id);
+  for (int id : alive) radius[id] = world_.fragmentBoundingRadius_m(id);
   for (int seed : seeds) {
     region[seed] = 1;
     const Vec2 centre = world_.fragmentCentre_m(seed);
@@ -187,6 +184,26 @@ RelaxReport Relaxer::settleAll(const std::function<bool()> &stop) {
     }
   }
   checkStable();
+  // Box2D brings a packing near rest (deposition, loading: large motions);
+  // the soft-contact solve then makes it an equilibrium.
+  if (def_.profile == RelaxProfile::quasi_static && !report.stopped) {
+    const QuasiStaticReport qs = quasiStatic();
+    report.iterations = qs.iterations;
+    report.converged = report.converged && qs.converged;
+    report.platen_force_N = boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
+  }
+  return report;
+}
+
+QuasiStaticReport Relaxer::quasiStatic() {
+  QuasiStaticDef def;
+  def.law = {def_.stiffness.normal_N_per_m, def_.stiffness.shear_N_per_m};
+  def.force_tolerance = def_.quasi_static_tolerance;
+  def.stress_Pa = def_.stress_Pa;
+  def.max_iterations = def_.quasi_static_max_iterations;
+  const QuasiStaticReport report =
+      relaxQuasiStatic(world_, def, {platen_.boundary, platen_.applied_force_N});
+  checkStable();
   return report;
 }
 
@@ -218,6 +235,15 @@ double Relaxer::loadBearingMotion_m(const std::vector<Pose> &since) const {
 }
 
 RelaxReport Relaxer::relaxAfterChange() {
+  if (def_.profile == RelaxProfile::quasi_static) {
+    RelaxReport report;
+    const QuasiStaticReport qs = quasiStatic();
+    report.iterations = qs.iterations;
+    report.converged = qs.converged;
+    report.skipped = qs.moved_fragments == 0;
+    report.platen_force_N = boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
+    return report;
+  }
   if (def_.profile != RelaxProfile::admissible) return settleAll();
   RelaxReport report;
   world_.updateContacts();

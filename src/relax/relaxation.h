@@ -21,6 +21,7 @@
 #pragma once
 
 #include "contact/world_contacts.h"
+#include "relax/quasi_static.h"
 #include "world/world.h"
 
 #include <functional>
@@ -32,10 +33,11 @@
 namespace rc {
 
 enum class RelaxProfile {
-  whole,      ///< "default": the whole specimen after every change, the paper's criterion
-  admissible, ///< "admissible": no settle where admissible, else neighbourhoods or whole
-  reference,  ///< "reference": as default with tight tolerances (the scene sets them)
-  fast        ///< "fast": the strain increment only, checked every check_every / 2 steps
+  whole,       ///< "default": the whole specimen after every change, the paper's criterion
+  admissible,  ///< "admissible": no settle where admissible, else neighbourhoods or whole
+  reference,   ///< "reference": as default with tight tolerances (the scene sets them)
+  fast,        ///< "fast": the strain increment only, checked every check_every / 2 steps
+  quasi_static ///< "quasi_static": soft contacts brought to static equilibrium (quasi_static.h)
 };
 bool parseRelaxProfile(std::string_view text, RelaxProfile &out);
 const char *toString(RelaxProfile profile);
@@ -91,6 +93,10 @@ struct RelaxDef {
   Vec2 container_min_m = Vec2::Constant(-1e300);
   Vec2 container_max_m = Vec2::Constant(1e300);
   double max_overlap_ratio = 0.5;
+  /// Quasi-static profile: balance tolerance and iteration cap of the
+  /// soft-contact equilibrium (QuasiStaticDef), and its contact law.
+  double quasi_static_tolerance = 1e-3;
+  long quasi_static_max_iterations = 20000;
 };
 
 /// A relaxation that went numerically unstable: the message says what and where.
@@ -101,12 +107,14 @@ public:
 
 /// The reference profile's criteria from the given ones: strain, force and
 /// motion tolerances / 10 (motion 1e-3 where it is not checked), the platen
-/// force averaged over the check interval, step cap x 5.
+/// force averaged over the check interval, step cap x 5. A quasi-static
+/// profile stays quasi-static with its balance tolerance / 10.
 RelaxDef referenceOf(RelaxDef def);
 
 /// What one relaxation did.
 struct RelaxReport {
-  long steps = 0;
+  long steps = 0;      ///< Box2D steps
+  long iterations = 0; ///< quasi-static iterations (each about one collision pass)
   bool converged = false;
   bool skipped = false; ///< admissible as it was: no step taken
   bool stopped = false; ///< settleAll's stop predicate ended it (not converged)
@@ -152,9 +160,10 @@ private:
   /// rattler, m.
   double loadBearingMotion_m(const std::vector<Pose> &since) const;
   void addNeighbourhood(const std::vector<int> &seeds, std::vector<char> &region) const;
-  double boundingRadius_m(int fragment) const;
   long settleRegion();
   RelaxReport globalFallback(RelaxReport report);
+  /// The soft-contact equilibrium (quasi_static profile), at the def's tolerance.
+  QuasiStaticReport quasiStatic();
   /// Throws UnstableError if the world left the physical range.
   void checkStable() const;
 

@@ -61,8 +61,10 @@ std::vector<ParamSpec> stiffnessParamSpecs(const BondStiffness &bond,
                   1.0, 1e15),
       numberParam("contact.ks_N_per_m", "N/m", "contact shear stiffness", contact.shear_N_per_m,
                   1.0, 1e15),
-      choiceParam("contact.bond_load", "contact forces that load the bonds", toString(bond_load),
-                  {"box2d", "pair_split", "min_energy"}),
+      choiceParam("contact.bond_load",
+                  "contact forces that load the bonds (soft: those of the quasi_static "
+                  "profile's soft contacts, oedometer only)",
+                  toString(bond_load), {"box2d", "pair_split", "min_energy", "soft"}),
       flagParam("contact.fragment_compliance",
                 "min_energy: add each fragment's bond-network compliance", fragment_compliance),
   };

@@ -386,6 +386,10 @@ CrushTestDef crushTestDef(const ParamSet &p) {
   d.contact_shear_N_per_m = contact.shear_N_per_m;
   d.friction = p.number("contact.friction");
   d.bond_load = bondLoadFrom(p);
+  if (d.bond_load == BondLoadModel::soft)
+    throw ScenarioError("key 'contact.bond_load' = soft: the forces of soft contacts in static "
+                        "equilibrium, which only an oedometer run's quasi_static profile has "
+                        "(expected box2d, pair_split or min_energy)");
   d.fragment_compliance = p.flag("contact.fragment_compliance");
   d.crack = crackParamsFrom(p);
   d.max_travel_ratio = p.number("test.max_travel_ratio");

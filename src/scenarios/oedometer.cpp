@@ -2,12 +2,12 @@
 // critical failures, creep jumps to the next subcritical failure, each failure
 // cut into the world and every equilibrium streamed as a row; and the public
 // entry points of oedometer.h. The other jobs of the run are in the files
-// oedometer_test.h lists.
+// oedometer_run.h lists.
 #include "scenarios/oedometer.h"
 
 #include "creep/creep_clock.h"
 #include "fracture/particle.h"
-#include "scenarios/oedometer_test.h"
+#include "scenarios/oedometer_run.h"
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 // and relaxing after failures (src/relax does the work), and reading an
 // equilibrium: contact forces, bond loads, cracks and the platen's elastic
 // displacement.
-#include "scenarios/oedometer_test.h"
+#include "scenarios/oedometer_run.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +19,10 @@ void OedometerTest::makeRelaxers() {
   relax.container_max_m = Vec2(W, 1e300);
   relaxer_ = std::make_unique<Relaxer>(*world_, relax,
                                        PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
+  RelaxDef dynamic = relax;
+  if (dynamic.profile == RelaxProfile::quasi_static) dynamic.profile = RelaxProfile::whole;
+  preparation_relaxer_ = std::make_unique<Relaxer>(
+      *world_, dynamic, PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
   loading_relaxer_ = std::make_unique<Relaxer>(
       *world_, relax.profile == RelaxProfile::reference ? relax : referenceOf(relax),
       PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
@@ -37,7 +41,7 @@ long OedometerTest::settleEquilibrium(Relaxer &relaxer) {
   platen_force_N_ = report.platen_force_N;
   relaxed_forces_.clear();
   result_.time_settling_s += secondsSince(start);
-  return report.steps;
+  return report.steps + report.iterations;
 }
 
 // After the splits of one event: the relaxation profile decides what moves.
@@ -63,7 +67,7 @@ long OedometerTest::relaxAfterFailures() {
   relaxed_forces_ = std::move(report.forces);
   result_.time_settling_s += secondsSince(start);
   if (reference_relaxer_) probeDefect(report, strain_before);
-  return report.steps;
+  return report.steps + report.iterations;
 }
 
 std::vector<CrackEvaluation> OedometerTest::evaluate() {
@@ -96,14 +100,17 @@ std::vector<CrackEvaluation> OedometerTest::evaluate() {
 // platen load: 0.3 % at 1.14 MPa on the 200 mm specimen). The min-energy
 // solve's multipliers would give delta too, but a body no forces can balance
 // (a rattler on one point) or a sliding mechanism makes them arbitrary: on
-// the 200 mm specimen they gave strains of 1.5.
+// the 200 mm specimen they gave strains of 1.5. On soft contacts (the
+// quasi-static profile) the geometry holds the contact springs' compression
+// already, so only the bonds' counts.
 double OedometerTest::platenElastic_m(const std::vector<ContactPoint> &contacts,
                                       const std::vector<FragmentBondForces> &bonds) const {
   if (applied_force_N_ <= 0.0) return 0.0;
   double twice_energy_J = 0.0; // per m thickness
-  for (const ContactPoint &c : contacts)
-    twice_energy_J += c.normal_force_N * c.normal_force_N / def_.contact.normal_N_per_m +
-                      c.tangent_force_N * c.tangent_force_N / def_.contact.shear_N_per_m;
+  if (def_.relax.profile != RelaxProfile::quasi_static)
+    for (const ContactPoint &c : contacts)
+      twice_energy_J += c.normal_force_N * c.normal_force_N / def_.contact.normal_N_per_m +
+                        c.tangent_force_N * c.tangent_force_N / def_.contact.shear_N_per_m;
   for (const FragmentBondForces &f : bonds) twice_energy_J += 2.0 * f.energy_J;
   return twice_energy_J / applied_force_N_;
 }

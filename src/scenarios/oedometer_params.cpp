@@ -130,8 +130,14 @@ std::vector<ParamSpec> oedometerParams() {
                   "and lambda_t, more failures than the reference: README); admissible: no "
                   "settle where the min-energy solve balances every load-bearing body, else as "
                   "default; reference: as default with tolerances / 10, the platen force "
-                  "averaged, bodies at rest, step cap x 5",
-                  "default", {"default", "fast", "admissible", "reference"}),
+                  "averaged, bodies at rest, step cap x 5; quasi_static: soft contacts (kn, "
+                  "ks) brought to static equilibrium by minimisation (FIRE) after every "
+                  "failure, Box2D only for deposition and loading",
+                  "default", {"default", "fast", "admissible", "reference", "quasi_static"}),
+      numberParam("numerics.quasi_static_tolerance", "",
+                  "quasi_static profile: a load-bearing body is balanced when its net force is "
+                  "below this share of what it carries (at least stress x its diameter)",
+                  d.relax.quasi_static_tolerance, 1e-9, 1.0),
       numberParam("numerics.strain_tolerance", "",
                   "equilibrium: strain increment / accumulated strain", d.relax.strain_tolerance,
                   1e-9, 1.0),
@@ -245,10 +251,15 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   relax.check_every = int(p.integer("numerics.check_every"));
   relax.max_settle_steps = int(p.integer("numerics.max_settle_steps"));
   relax.imbalance_tolerance = p.number("numerics.imbalance_tolerance");
+  relax.quasi_static_tolerance = p.number("numerics.quasi_static_tolerance");
   relax.neighbourhood_diameters = p.number("numerics.neighbourhood_diameters");
   relax.max_rounds = int(p.integer("numerics.neighbourhood_rounds"));
   d.probe_defect = p.flag("numerics.defect_probe");
   if (relax.profile == RelaxProfile::reference) relax = referenceOf(relax);
+  if (d.bond_load == BondLoadModel::soft && relax.profile != RelaxProfile::quasi_static)
+    throw ScenarioError("key 'contact.bond_load' = soft needs numerics.profile = quasi_static "
+                        "(soft contacts in static equilibrium); Box2D's rigid contacts have "
+                        "none (expected box2d, pair_split or min_energy)");
   d.velocity_iterations = int(p.integer("numerics.velocity_iterations"));
   d.position_iterations = int(p.integer("numerics.position_iterations"));
   checkSpecimenPlausible(d, grading_file, p.integer("sample.max_cells"));

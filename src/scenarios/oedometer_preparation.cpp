@@ -1,7 +1,7 @@
 // Before the creep test: the specimen's world (particles, walls, servo platen,
 // time step), its preparation without breakage (deposit or target porosity),
 // and loading to a stress.
-#include "scenarios/oedometer_test.h"
+#include "scenarios/oedometer_run.h"
 
 #include "scenarios/specimen.h"
 
@@ -108,9 +108,10 @@ long OedometerTest::prepare() {
     for (;;) {
       applied_force_N_ = stress_Pa * def_.width_m;
       world_->setBoundaryForce(top_, -(applied_force_N_ - kPreparationGravity * weight_N));
-      relaxer_->setAppliedForce(applied_force_N_);
-      relaxer_->setReferenceHeight(0.0);
-      const RelaxReport report = relaxer_->settleAll([&] { return gap_m() <= target_gap_m; });
+      preparation_relaxer_->setAppliedForce(applied_force_N_);
+      preparation_relaxer_->setReferenceHeight(0.0);
+      const RelaxReport report =
+          preparation_relaxer_->settleAll([&] { return gap_m() <= target_gap_m; });
       steps += report.steps;
       result_.preparation_end_stress_Pa = stress_Pa;
       if (report.stopped || stress_Pa >= def_.stress_Pa) break;
@@ -126,7 +127,7 @@ long OedometerTest::prepare() {
                  result_.preparation_end_stress_Pa, def_.target_porosity);
   } else if (def_.specimen_in.empty()) { // a saved specimen is deposited already
     world_->setBoundaryForce(top_, -(applied_force_N_ - kPreparationGravity * weight_N));
-    steps += settleEquilibrium(*relaxer_);
+    steps += settleEquilibrium(*preparation_relaxer_);
   }
   world_->setGravity(Vec2(0.0, -def_.gravity_m_per_s2));
   world_->setTimeStep(world_->def().time_step_s, def_.damping_per_step / world_->def().time_step_s);
@@ -147,7 +148,7 @@ long OedometerTest::prepare() {
   } else {
     applied_force_N_ = def_.preparation_stress_Pa * def_.width_m;
     world_->setBoundaryForce(top_, -(applied_force_N_ - weight_N));
-    steps += settleEquilibrium(*relaxer_);
+    steps += settleEquilibrium(*preparation_relaxer_);
   }
   result_.initial_height_m = gap_m();
   if (!held) { // held: the platen carries no servo load

@@ -1,7 +1,7 @@
 // Bench probes of an oedometer run, none of which a plain run uses: the
 // equilibrium defect after each relaxation, the bond loads of every bond-load
 // model at one geometry, and the drift of a loaded state under further steps.
-#include "scenarios/oedometer_test.h"
+#include "scenarios/oedometer_run.h"
 
 #include "creep/creep_clock.h"
 
@@ -66,7 +66,11 @@ void OedometerTest::probeDefect(const RelaxReport &fast, double strain_before) {
   const std::vector<CrackEvaluation> before = evaluate();
   reference_relaxer_->setAppliedForce(applied_force_N_);
   reference_relaxer_->setReferenceHeight(result_.initial_height_m);
-  const RelaxReport reference = reference_relaxer_->settleAll();
+  // A quasi-static state is continued by the tighter solve alone (a Box2D
+  // settle would change the contact law under it).
+  const RelaxReport reference = def_.relax.profile == RelaxProfile::quasi_static
+                                    ? reference_relaxer_->relaxAfterChange()
+                                    : reference_relaxer_->settleAll();
   platen_force_N_ = reference.platen_force_N;
   const std::vector<CrackEvaluation> after = evaluate();
   DefectRow row;
@@ -74,8 +78,8 @@ void OedometerTest::probeDefect(const RelaxReport &fast, double strain_before) {
   row.skipped = fast.skipped;
   row.rounds = fast.rounds;
   row.global = fast.global_fallback;
-  row.steps = fast.steps;
-  row.reference_steps = reference.steps;
+  row.steps = fast.steps + fast.iterations;
+  row.reference_steps = reference.steps + reference.iterations;
   row.event_strain = strain_fast - strain_before;
   row.reference_strain = strain() - strain_fast;
   const TopKeChange change = topKeChange(before, after);

@@ -1,6 +1,6 @@
 // Snapshots of an oedometer run: fragments, bonds and contact force chains as
 // VTK files with their run.pvd collection, and as per-snapshot tables.
-#include "scenarios/oedometer_test.h"
+#include "scenarios/oedometer_run.h"
 
 #include "record/snapshot_tables.h"
 #include "record/vtk.h"

@@ -1,7 +1,7 @@
 // Event boundaries of an oedometer run: the world made again from its plain
 // state, the run's whole state as bytes for a checkpoint, and a run resumed
 // from those bytes.
-#include "scenarios/oedometer_test.h"
+#include "scenarios/oedometer_run.h"
 
 #include "world/world_serialize.h"
 

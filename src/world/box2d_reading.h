@@ -38,6 +38,66 @@ inline ContactPoint contactPoint(const b2Contact *contact, const b2WorldManifold
   return point;
 }
 
+/// A body's transform in double precision, Box2D units.
+struct PreciseTransform {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double cos = 1.0, sin = 0.0;
+  Eigen::Vector2d rotate(const b2Vec2 &v) const {
+    return {cos * v.x - sin * v.y, sin * v.x + cos * v.y};
+  }
+  Eigen::Vector2d apply(const b2Vec2 &v) const { return rotate(v) + position; }
+};
+
+/// What b2WorldManifold::Initialize gives (normal from A to B, points midway
+/// between the rounded surfaces, separations between them), in double from
+/// double transforms: the manifold's local points are exact to float in their
+/// bodies' frames, so the separations are exact to about 1e-7 of a cell.
+struct PreciseManifold {
+  Eigen::Vector2d normal = Eigen::Vector2d::Zero();
+  Eigen::Vector2d points[b2_maxManifoldPoints];
+  double separations[b2_maxManifoldPoints] = {};
+};
+/// A face manifold's points: the reference face on `ref`, the clip points on `inc`.
+inline void facePoints(const b2Manifold &m, const PreciseTransform &ref, double radius_ref,
+                       const PreciseTransform &inc, double radius_inc, PreciseManifold &out) {
+  out.normal = ref.rotate(m.localNormal);
+  const Eigen::Vector2d plane = ref.apply(m.localPoint);
+  for (int i = 0; i < m.pointCount; ++i) {
+    const Eigen::Vector2d clip = inc.apply(m.points[i].localPoint);
+    const Eigen::Vector2d on_ref =
+        clip + (radius_ref - (clip - plane).dot(out.normal)) * out.normal;
+    const Eigen::Vector2d on_inc = clip - radius_inc * out.normal;
+    out.points[i] = 0.5 * (on_ref + on_inc);
+    out.separations[i] = (on_inc - on_ref).dot(out.normal);
+  }
+}
+
+inline PreciseManifold preciseManifold(const b2Manifold &m, const PreciseTransform &xf_a,
+                                       double radius_a, const PreciseTransform &xf_b,
+                                       double radius_b) {
+  PreciseManifold out;
+  if (m.pointCount == 0) return out;
+  switch (m.type) {
+  case b2Manifold::e_circles: {
+    const Eigen::Vector2d a = xf_a.apply(m.localPoint), b = xf_b.apply(m.points[0].localPoint);
+    out.normal =
+        (b - a).norm() > 1e-12 ? Eigen::Vector2d((b - a).normalized()) : Eigen::Vector2d(1.0, 0.0);
+    const Eigen::Vector2d ca = a + radius_a * out.normal, cb = b - radius_b * out.normal;
+    out.points[0] = 0.5 * (ca + cb);
+    out.separations[0] = (cb - ca).dot(out.normal);
+    break;
+  }
+  case b2Manifold::e_faceA:
+    facePoints(m, xf_a, radius_a, xf_b, radius_b, out);
+    break;
+  case b2Manifold::e_faceB:
+    facePoints(m, xf_b, radius_b, xf_a, radius_a, out);
+    out.normal = -out.normal; // Box2D's convention: from A to B
+    break;
+  }
+  return out;
+}
+
 /// Largest displacement of a dynamic body in a step of dt_box2d over the given
 /// length: translation plus the rotation felt one reference length from the centre.
 inline double maxStepMotionRatio(const b2World &world, const Scale &scale, double dt_box2d,

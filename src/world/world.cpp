@@ -112,6 +112,7 @@ World::World(const WorldDef &def) : def_(def) {
 void World::createBox2dWorld() {
   if (world_) world_->SetContactListener(nullptr);
   world_.reset(); // before the recorder it calls
+  precise_.clear();
   world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
   setGravity(def_.gravity_m_per_s2);
   world_->SetAllowSleeping(false);     // sleeping thresholds are tuned for metres
@@ -283,6 +284,7 @@ std::vector<int> World::splitFragment(int fragment_id, const std::vector<Fragmen
   const int particle_id = parent.particle;
   parent.alive = false;
   parent.body = nullptr;
+  precise_.erase(old_body);
   world_->DestroyBody(old_body);
 
   std::vector<int> ids;
@@ -380,6 +382,139 @@ void World::collideNow() {
 void World::updateContacts() {
   collideNow();
   readContactList();
+}
+
+void World::placeFragment(int fragment, const Vec2 &centre_m, double angle_rad) {
+  b2Body *body = fragments_.at(fragment).body;
+  const Scale &s = def_.scale;
+  // Box2D places a body by its origin: the centre less the rotated local centre.
+  const b2Vec2 local = body->GetLocalCenter();
+  const double c = std::cos(angle_rad), sn = std::sin(angle_rad);
+  const double x = s.toBox2dLength(centre_m.x()) - (c * local.x - sn * local.y);
+  const double y = s.toBox2dLength(centre_m.y()) - (sn * local.x + c * local.y);
+  setPrecisePose(body, x, y, angle_rad);
+}
+
+void World::placeBoundary(int boundary, double y_m) {
+  b2Body *body = boundaries_.at(boundary);
+  setPrecisePose(body, body->GetPosition().x, def_.scale.toBox2dLength(y_m), body->GetAngle());
+}
+
+void World::setPrecisePose(b2Body *body, double x, double y, double angle) {
+  PrecisePose &pose = precise_[body];
+  pose = {x, y, angle, b2Vec2(float(x), float(y)), float(angle)};
+  body->SetTransform(pose.rounded, pose.rounded_angle);
+}
+
+void World::stopAll() {
+  for (b2Body *body = world_->GetBodyList(); body; body = body->GetNext()) {
+    body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
+    body->SetAngularVelocity(0.0f);
+  }
+}
+
+double World::fragmentBoundingRadius_m(int fragment) const {
+  const Fragment &f = fragments_.at(fragment);
+  const ClusterGeometry &g = particles_[f.particle].geometry;
+  const Pose pose = fragmentPose(fragment);
+  const Vec2 centre = fragmentCentre_m(fragment);
+  double radius = 0.0;
+  for (int cell : f.cells)
+    radius = std::max(radius, (pose.toWorld(g.cell_centres_m[cell]) - centre).norm());
+  return radius + g.cellExtent_m();
+}
+
+void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *moved,
+                             BodyLoads &loads) {
+  collideNow();
+  const Scale &s = def_.scale;
+  const double dt = def_.time_step_s * s.box2d_time_per_second;
+  const std::size_t fragment_count = fragments_.size(), boundary_count = boundaries_.size();
+  loads.fragment_N.assign(fragment_count, Vec2::Zero());
+  loads.fragment_Nm.assign(fragment_count, 0.0);
+  loads.fragment_carried_N.assign(fragment_count, 0.0);
+  loads.fragment_points.assign(fragment_count, 0);
+  loads.boundary_y_N.assign(boundary_count, 0.0);
+  loads.boundary_points.assign(boundary_count, 0);
+  std::vector<Vec2> centre_m(fragment_count, Vec2::Zero());
+  for (std::size_t i = 0; i < fragment_count; ++i)
+    if (fragments_[i].alive) centre_m[i] = s.toMetres(fragments_[i].body->GetWorldCenter());
+  // How far the material point at p of a body moved since the last call.
+  auto displacement = [&](const BodyRef &ref, const Vec2 &p) -> Vec2 {
+    if (ref.fragment >= 0) {
+      const Vec2 arm = p - centre_m[ref.fragment];
+      return moved->fragment_m[ref.fragment] +
+             moved->fragment_rad[ref.fragment] * Vec2(-arm.y(), arm.x());
+    }
+    return Vec2(0.0, moved->boundary_y_m[ref.boundary]);
+  };
+  auto add = [&](const BodyRef &ref, const Vec2 &force, const Vec2 &p) {
+    if (ref.fragment >= 0) {
+      const Vec2 arm = p - centre_m[ref.fragment];
+      loads.fragment_N[ref.fragment] += force;
+      loads.fragment_Nm[ref.fragment] += arm.x() * force.y() - arm.y() * force.x();
+      loads.fragment_carried_N[ref.fragment] += force.norm();
+      ++loads.fragment_points[ref.fragment];
+    } else {
+      loads.boundary_y_N[ref.boundary] += force.y();
+      ++loads.boundary_points[ref.boundary];
+    }
+  };
+  // The pose placeFragment set, while Box2D's float pose is still its rounding.
+  auto transform = [&](const b2Body *body) {
+    box2d_reading::PreciseTransform xf;
+    const auto it = precise_.find(body);
+    if (it != precise_.end() && it->second.rounded == body->GetPosition() &&
+        it->second.rounded_angle == body->GetAngle()) {
+      xf.position = Vec2(it->second.x, it->second.y);
+      xf.cos = std::cos(it->second.angle);
+      xf.sin = std::sin(it->second.angle);
+    } else {
+      const b2Transform &t = body->GetTransform();
+      xf.position = Vec2(t.p.x, t.p.y);
+      xf.cos = t.q.c;
+      xf.sin = t.q.s;
+    }
+    return xf;
+  };
+  contacts_.clear();
+  for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext()) {
+    if (!contact->IsTouching() || !contact->IsEnabled()) continue;
+    b2Manifold *manifold = contact->GetManifold();
+    const b2Fixture *fixture_a = contact->GetFixtureA(), *fixture_b = contact->GetFixtureB();
+    const box2d_reading::PreciseManifold precise = box2d_reading::preciseManifold(
+        *manifold, transform(fixture_a->GetBody()), fixture_a->GetShape()->m_radius,
+        transform(fixture_b->GetBody()), fixture_b->GetShape()->m_radius);
+    const BodyRef a = bodyRef(contact->GetFixtureA()), b = bodyRef(contact->GetFixtureB());
+    for (int i = 0; i < manifold->pointCount; ++i) {
+      b2ManifoldPoint &mp = manifold->points[i];
+      ContactPoint point;
+      point.a = a;
+      point.b = b;
+      point.point_m = precise.points[i] / s.box2d_units_per_metre;
+      point.normal = precise.normal;
+      point.friction = contact->GetFriction();
+      point.separation_m =
+          s.toMetres(box2d_reading::trueSeparation(contact, 0.0f) + precise.separations[i]);
+      point.tangent_force_N = s.toNewtons(mp.tangentImpulse / dt);
+      const Vec2 tangent(point.normal.y(), -point.normal.x());
+      const double normal_N = law.normal_N_per_m * std::max(0.0, -point.separation_m);
+      double tangent_N = point.tangent_force_N;
+      if (moved)
+        tangent_N -= law.shear_N_per_m *
+                     (displacement(b, point.point_m) - displacement(a, point.point_m)).dot(tangent);
+      const double cap = point.friction * normal_N;
+      tangent_N = std::clamp(tangent_N, -cap, cap);
+      point.normal_force_N = normal_N;
+      point.tangent_force_N = tangent_N;
+      mp.normalImpulse = float(s.toBox2dForce(normal_N) * dt);
+      mp.tangentImpulse = float(s.toBox2dForce(tangent_N) * dt);
+      const Vec2 on_b = normal_N * point.normal + tangent_N * tangent;
+      add(b, on_b, point.point_m);
+      add(a, -on_b, point.point_m);
+      contacts_.push_back(point);
+    }
+  }
 }
 
 std::int64_t World::fixtureId(const b2Fixture *fixture) {

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <tuple>
+#include <unordered_map>
 #include <vector>
 
 class b2World;
@@ -110,6 +111,34 @@ struct WorldState {
   float inverse_time_step_before = 0.0f; ///< Box2D's 1/dt of the last step: scales warm starts
 };
 
+/// Soft contacts, the quasi-static solver's contact law (relax/quasi_static.h):
+/// a linear spring on the overlap of the true cell surfaces and a tangential
+/// spring on the relative sliding, capped by Coulomb friction, as PFC's
+/// linear contact model. N/m per m thickness; paper 7e8 (creep).
+struct SoftContactLaw {
+  double normal_N_per_m = 7e8;
+  double shear_N_per_m = 7e8;
+};
+
+/// How far each body moved since the soft loads were last computed: what
+/// the tangential springs stretch by. SI, by fragment and boundary id.
+struct BodyIncrements {
+  std::vector<Vec2> fragment_m;     ///< centre of mass
+  std::vector<double> fragment_rad; ///< rotation
+  std::vector<double> boundary_y_m; ///< vertical, force-controlled boundaries
+};
+
+/// Net soft-contact force on every body. SI, by fragment and boundary id;
+/// torque about the fragment's centre of mass, N m per m.
+struct BodyLoads {
+  std::vector<Vec2> fragment_N;
+  std::vector<double> fragment_Nm;
+  std::vector<double> fragment_carried_N; ///< sum of |contact force| on it
+  std::vector<int> fragment_points;       ///< manifold points touching it
+  std::vector<double> boundary_y_N;
+  std::vector<int> boundary_points;
+};
+
 /// Position and angle of a fragment (particle frame -> world frame).
 struct Pose {
   Vec2 position_m;
@@ -155,6 +184,25 @@ public:
   /// recomputed), and makes contacts() every touching point, with the
   /// impulses of the last step as forces (0 for new contacts).
   void updateContacts();
+  /// Moves a fragment to a pose given by its centre of mass (the quasi-static
+  /// solver moves bodies itself; nothing is stepped).
+  void placeFragment(int fragment, const Vec2 &centre_m, double angle_rad);
+  /// Moves a force-controlled boundary to a height (its centre).
+  void placeBoundary(int boundary, double y_m);
+  /// Recomputes every manifold at the current poses and the soft-contact
+  /// forces on it: the normal spring on the overlap, the tangential spring
+  /// kept per manifold point (Box2D carries it over by feature id; a new point
+  /// starts at 0) and stretched by the bodies' relative motion `moved` (none
+  /// if null), capped at friction x normal. The forces are stored as the
+  /// points' impulses over one step, so contacts() reports them, checkpoints
+  /// keep them and World::restore gives them back. Sums them per body.
+  void softContactLoads(const SoftContactLaw &law, const BodyIncrements *moved, BodyLoads &loads);
+  /// Largest distance from the centre of mass to the fragment's surface, m:
+  /// the lever arm of its contact forces.
+  double fragmentBoundingRadius_m(int fragment) const;
+  /// Sets every body's velocity to zero (after the quasi-static solver, so
+  /// that a Box2D step starts from rest).
+  void stopAll();
   /// Holds the marked fragments and boundaries in place (static bodies: they
   /// leave Box2D's island and cost nothing per step) and releases the others.
   /// Warm-start impulses of the contacts that Box2D recreates are kept, so a
@@ -227,6 +275,17 @@ private:
   /// fixture ids (lower first) and feature.
   using ImpulseKey = std::tuple<std::int64_t, std::int64_t, std::uint32_t>;
   std::map<ImpulseKey, std::pair<float, float>> saved_impulses_;
+  /// Poses that placeFragment / placeBoundary set, before Box2D rounded them to
+  /// float (Box2D units): soft-contact overlaps are read from them, since a
+  /// float position of 200 mm in mm units resolves 15 nm, about 1e-3 of a
+  /// contact's overlap. Used while the body's float pose is what they rounded to.
+  struct PrecisePose {
+    double x = 0.0, y = 0.0, angle = 0.0;
+    b2Vec2 rounded{0.0f, 0.0f};
+    float rounded_angle = 0.0f;
+  };
+  std::unordered_map<const b2Body *, PrecisePose> precise_;
+  void setPrecisePose(b2Body *body, double x, double y, double angle);
 };
 
 /// Net force that fragments exert on a boundary through the given contacts, N per m.

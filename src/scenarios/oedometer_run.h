@@ -87,6 +87,9 @@ private:
   Rng rng_;
   std::unique_ptr<World> world_;
   std::unique_ptr<Relaxer> relaxer_;
+  /// Deposition and compaction: the profile's relaxer, but Box2D's dynamics
+  /// for a quasi-static profile (its soft-contact solve is for loaded states).
+  std::unique_ptr<Relaxer> preparation_relaxer_;
   /// Loading to a stress: the reference criteria, since the loaded state starts every crack.
   std::unique_ptr<Relaxer> loading_relaxer_;
   std::unique_ptr<Relaxer> reference_relaxer_; ///< the defect probe's (bench), if asked for

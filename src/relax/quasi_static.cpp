@@ -1,0 +1,169 @@
+#include "relax/quasi_static.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rc {
+
+namespace {
+
+// FIRE's constants (Bitzek et al. 2006, their recommended values).
+constexpr int kDelaySteps = 5;
+constexpr double kStepGrowth = 1.1;
+constexpr double kStepCut = 0.5;
+constexpr double kMixStart = 0.1;
+constexpr double kMixDecay = 0.99;
+// Time steps in units of 1 / the natural frequency that the numerical masses
+// give every body (explicit integration is stable below 2).
+constexpr double kStartStep = 0.25;
+constexpr double kMaxStep = 1.0;
+constexpr double kMinStep = 0.005;
+constexpr double kRattlerLoadRatio = 2.0; ///< carried / weight below which a body rattles
+
+} // namespace
+
+QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
+                                   const QuasiStaticPlaten &platen) {
+  QuasiStaticReport report;
+  const std::vector<int> alive = world.aliveFragments();
+  const std::size_t fragment_count = world.fragments().size();
+  const Vec2 gravity = world.def().gravity_m_per_s2;
+  const bool servo = platen.boundary >= 0 && world.boundaryIsForceControlled(platen.boundary) &&
+                     !world.boundaryIsHeld(platen.boundary);
+
+  std::vector<Vec2> centre(fragment_count, Vec2::Zero()), velocity(fragment_count, Vec2::Zero());
+  std::vector<double> angle(fragment_count, 0.0), spin(fragment_count, 0.0);
+  std::vector<double> radius(fragment_count, 0.0), mass(fragment_count, 0.0);
+  std::vector<double> scale(fragment_count, 0.0);
+  for (int id : alive) {
+    centre[id] = world.fragmentCentre_m(id);
+    angle[id] = world.fragmentPose(id).angle_rad;
+    radius[id] = world.fragmentBoundingRadius_m(id);
+    mass[id] = world.fragmentMass_kg(id);
+    scale[id] = def.stress_Pa * world.particle(world.fragments()[id].particle).geometry.diameter_m;
+  }
+  double platen_y = servo ? world.boundaryPosition_m(platen.boundary).y() : 0.0;
+  double platen_velocity = 0.0;
+
+  BodyIncrements moved;
+  moved.fragment_m.assign(fragment_count, Vec2::Zero());
+  moved.fragment_rad.assign(fragment_count, 0.0);
+  moved.boundary_y_m.assign(std::size_t(world.boundaryCount()), 0.0);
+  std::vector<char> ever_moved(fragment_count, 0);
+  BodyLoads loads;
+  world.softContactLoads(def.law, nullptr, loads);
+
+  // Numerical masses: every body's stiffness on its contacts is at most
+  // 2 (kn + ks) per point (Gershgorin, a neighbour moving the other way), so
+  // this mass gives each a natural frequency of at most 1 per unit time.
+  const double point_stiffness = 2.0 * (def.law.normal_N_per_m + def.law.shear_N_per_m);
+  auto numericalMass = [&](int points) { return point_stiffness * std::max(points, 1); };
+  auto force = [&](int id) -> Vec2 { return loads.fragment_N[id] + mass[id] * gravity; };
+  auto platenForce = [&] {
+    return servo ? loads.boundary_y_N[platen.boundary] - platen.applied_force_N : 0.0;
+  };
+
+  double dt = kStartStep, mix = kMixStart;
+  int positive_steps = 0;
+  for (;;) {
+    if (report.iterations % def.check_every == 0) {
+      double worst = 0.0;
+      for (int id : alive) {
+        if (loads.fragment_carried_N[id] <= kRattlerLoadRatio * mass[id] * gravity.norm()) continue;
+        const double limit_N =
+            def.force_tolerance * std::max(loads.fragment_carried_N[id], scale[id]);
+        worst = std::max({worst, force(id).norm() / limit_N,
+                          std::abs(loads.fragment_Nm[id]) / (limit_N * radius[id])});
+      }
+      if (servo)
+        worst = std::max(worst, std::abs(platenForce()) /
+                                    (def.force_tolerance * std::abs(platen.applied_force_N)));
+      report.worst_residual = worst;
+      if (worst <= 1.0) {
+        report.converged = true;
+        break;
+      }
+      if (report.iterations >= def.max_iterations) break;
+    }
+
+    // FIRE: keep going downhill while the power is positive, else stop and restart slower.
+    double power = servo ? platenForce() * platen_velocity : 0.0;
+    for (int id : alive) power += force(id).dot(velocity[id]) + loads.fragment_Nm[id] * spin[id];
+    if (power > 0.0) {
+      if (++positive_steps > kDelaySteps) {
+        dt = std::min(dt * kStepGrowth, kMaxStep);
+        mix *= kMixDecay;
+      }
+    } else {
+      positive_steps = 0;
+      dt = std::max(dt * kStepCut, kMinStep);
+      mix = kMixStart;
+      // FIRE 2.0: back up half a step, the overshoot that made the power negative.
+      for (int id : alive) {
+        moved.fragment_m[id] -= 0.5 * dt * velocity[id];
+        moved.fragment_rad[id] -= 0.5 * dt * spin[id];
+        velocity[id] = Vec2::Zero();
+        spin[id] = 0.0;
+      }
+      if (servo) moved.boundary_y_m[platen.boundary] -= 0.5 * dt * platen_velocity;
+      platen_velocity = 0.0;
+    }
+
+    // Semi-implicit Euler, then FIRE's mixing of the velocity toward the force
+    // (in mass-weighted norms: the bodies have different masses).
+    double velocity_norm2 = 0.0, force_norm2 = 0.0;
+    for (int id : alive) {
+      const double m = numericalMass(loads.fragment_points[id]);
+      const double inertia = m * radius[id] * radius[id];
+      velocity[id] += dt * force(id) / m;
+      spin[id] += dt * loads.fragment_Nm[id] / inertia;
+      velocity_norm2 += m * velocity[id].squaredNorm() + inertia * spin[id] * spin[id];
+      force_norm2 +=
+          force(id).squaredNorm() / m + loads.fragment_Nm[id] * loads.fragment_Nm[id] / inertia;
+    }
+    double platen_mass = 0.0;
+    if (servo) {
+      platen_mass = numericalMass(loads.boundary_points[platen.boundary]);
+      platen_velocity += dt * platenForce() / platen_mass;
+      velocity_norm2 += platen_mass * platen_velocity * platen_velocity;
+      force_norm2 += platenForce() * platenForce() / platen_mass;
+    }
+    const double pull = force_norm2 > 0.0 ? mix * std::sqrt(velocity_norm2 / force_norm2) : 0.0;
+    for (int id : alive) {
+      const double m = numericalMass(loads.fragment_points[id]);
+      const double inertia = m * radius[id] * radius[id];
+      velocity[id] = (1.0 - mix) * velocity[id] + pull * force(id) / m;
+      spin[id] = (1.0 - mix) * spin[id] + pull * loads.fragment_Nm[id] / inertia;
+      moved.fragment_m[id] += dt * velocity[id];
+      moved.fragment_rad[id] += dt * spin[id];
+    }
+    if (servo) {
+      platen_velocity = (1.0 - mix) * platen_velocity + pull * platenForce() / platen_mass;
+      moved.boundary_y_m[platen.boundary] += dt * platen_velocity;
+    }
+
+    for (int id : alive) {
+      if (moved.fragment_m[id].isZero(0.0) && moved.fragment_rad[id] == 0.0) continue;
+      centre[id] += moved.fragment_m[id];
+      angle[id] += moved.fragment_rad[id];
+      world.placeFragment(id, centre[id], angle[id]);
+      ever_moved[id] = 1;
+    }
+    if (servo && moved.boundary_y_m[platen.boundary] != 0.0) {
+      platen_y += moved.boundary_y_m[platen.boundary];
+      world.placeBoundary(platen.boundary, platen_y);
+    }
+    world.softContactLoads(def.law, &moved, loads);
+    for (int id : alive) {
+      moved.fragment_m[id] = Vec2::Zero();
+      moved.fragment_rad[id] = 0.0;
+    }
+    if (servo) moved.boundary_y_m[platen.boundary] = 0.0;
+    ++report.iterations;
+  }
+  world.stopAll();
+  report.moved_fragments = int(std::count(ever_moved.begin(), ever_moved.end(), 1));
+  return report;
+}
+
+} // namespace rc

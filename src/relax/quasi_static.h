@@ -1,0 +1,58 @@
+// Static equilibrium of a packing on soft contacts, by minimisation instead of
+// damped dynamics.
+//
+// Box2D's rigid contacts never come to rest under load: its position
+// correction holds part of the load and the packing creeps numerically, so
+// every stopping rule of a Box2D settle picks a point of a noisy process
+// (README "Speed and accuracy"). Here the contacts are springs (PFC's linear
+// model: the paper's kn and ks, Coulomb friction on the tangential spring),
+// and the bodies are moved by FIRE (Bitzek et al., PRL 97, 170201, 2006;
+// FIRE 2.0 of Guenole et al., Comput. Mater. Sci. 175, 109584, 2020) until
+// every load-bearing body is balanced: a true static equilibrium, whose
+// contact forces are the ones the bonds carry. Bodies whose forces balance do
+// not move, so after a split only its neighbourhood does.
+//
+// Masses are numerical (only the equilibrium is read): each body gets the
+// mass that gives it the same natural period on its contacts, so one time
+// step suits them all. Box2D serves as the collision detector; nothing is stepped.
+#pragma once
+
+#include "world/world.h"
+
+namespace rc {
+
+struct QuasiStaticDef {
+  SoftContactLaw law;
+  /// Balanced: the net force on every load-bearing body below this share of
+  /// what it carries (sum of |contact force|, at least stress x its particle
+  /// diameter), its moment below that times its bounding radius, and the
+  /// platen's below this share of its load. Box2D's float positions set a floor
+  /// of about 1e-4 on the small specimen.
+  double force_tolerance = 1e-3;
+  double stress_Pa = 1e6; ///< sets the force scale of lightly loaded bodies
+  long max_iterations = 20000;
+  int check_every = 10; ///< iterations between balance checks
+};
+
+/// The servo platen of a scene: a force-controlled boundary that moves only vertically.
+struct QuasiStaticPlaten {
+  int boundary = -1;            ///< -1: none
+  double applied_force_N = 0.0; ///< downward, N per m (its weight included)
+};
+
+struct QuasiStaticReport {
+  long iterations = 0;
+  bool converged = false;
+  /// Largest residual at the end, as a share of its tolerance scale.
+  double worst_residual = 0.0;
+  int moved_fragments = 0; ///< fragments that moved at all
+};
+
+/// Moves the alive fragments and the platen to the soft-contact equilibrium
+/// under gravity (real masses) and the platen load. Fixed boundaries are
+/// ground. On return every body is at rest and World::contacts() holds the
+/// soft-contact forces at the final poses.
+QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
+                                   const QuasiStaticPlaten &platen);
+
+} // namespace rc
