@@ -1,0 +1,147 @@
+#!/usr/bin/env bash
+# Validation against the paper (issue 11): runs everything docs/validation.md
+# reports and writes it, with the CSVs its tables come from (docs/validation/).
+#
+#     bash scripts/validate.sh OUTDIR            # runs (resumable) + report
+#     bash scripts/validate.sh --check OUTDIR    # dry: every generated file is
+#                                                # read and listed, nothing runs
+#
+# OUTDIR holds the run directories (sweeps, calibration, crushing); running the
+# same command again skips every complete run (the sweep machinery does), so an
+# interrupted validation resumes. The report states this invocation's wall time
+# and the summed wall time of the runs it used.
+#
+# Environment (all optional):
+#   ROCKCREEP      the program (default build/rockcreep; copy it elsewhere first
+#                  if you rebuild while this runs)
+#   BUILD_DIR      the build directory for the ctest subset (default build)
+#   SEEDS          seeds per factor point (default 5)
+#   PRED_SEEDS     seeds per stress of the calibrated prediction (default 3)
+#   CAL_SEEDS      seeds per calibration evaluation and corner (default 2)
+#   REF_SEEDS      seeds of the reference-tolerance row (default 2: it costs
+#                  about ten times a fast run)
+#   CRUSH_SEEDS    seeds (batches of 30 particles) per crushing point (default 5)
+#   B_FACTORS      factor rows run at 0.54 and 1.94 MPa for b (default: auto,
+#                  the baseline and every factor whose lambda_t at 1.14 MPa
+#                  differs from the baseline's by a factor of 1.5 or by 2 se,
+#                  at most B_MAX (default 2) of them, the largest changes first)
+#   SPECIMEN       scenario of the factor study (default oedometer_small.toml)
+set -euo pipefail
+
+check=0
+if [ "${1:-}" = "--check" ]; then check=1; shift; fi
+if [ $# -ne 1 ]; then
+  echo "usage: bash scripts/validate.sh [--check] OUTDIR" >&2
+  exit 2
+fi
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+mkdir -p "$1"
+OUT=$(cd "$1" && pwd)
+ROCKCREEP=${ROCKCREEP:-$ROOT/build/rockcreep}
+BUILD_DIR=${BUILD_DIR:-$ROOT/build}
+SEEDS=${SEEDS:-5}
+PRED_SEEDS=${PRED_SEEDS:-3}
+CAL_SEEDS=${CAL_SEEDS:-2}
+REF_SEEDS=${REF_SEEDS:-2}
+B_MAX=${B_MAX:-2}
+CRUSH_SEEDS=${CRUSH_SEEDS:-5}
+SPECIMEN=${SPECIMEN:-oedometer_small.toml}
+PY=/usr/bin/python3
+HELPER="$PY $ROOT/scripts/validation_report.py"
+export ROOT OUT ROCKCREEP BUILD_DIR SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX CRUSH_SEEDS SPECIMEN
+
+[ -x "$ROCKCREEP" ] || { echo "validate.sh: no program at $ROCKCREEP (build first)" >&2; exit 2; }
+start=$(date +%s)
+log() { echo "[validate $(date -u +%H:%M:%S)] $*" >&2; }
+
+# Write the sweep and calibration files (from the repository's scenarios; the
+# calibrated value and the chosen factors come from earlier stages' results).
+$HELPER files --stage base
+
+if [ $check -eq 1 ]; then
+  for f in "$OUT"/study/*.toml; do
+    case "$f" in
+      *calibration.toml) ;;
+      *) echo "$(basename "$f"): $("$ROCKCREEP" sweep "$f" --list | wc -l) cases" ;;
+    esac
+  done
+  [ -d "$BUILD_DIR" ] && ctest --test-dir "$BUILD_DIR" -N -R "$($HELPER ctest-regex)" | tail -1
+  exit 0
+fi
+
+# Environment of the report.
+{
+  echo "date_utc=$(date -u +%Y-%m-%dT%H:%M:%SZ)"
+  echo "host=$(hostname)"
+  echo "cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')"
+  echo "cores=$(nproc)"
+  echo "os=$(. /etc/os-release && echo "$PRETTY_NAME")"
+  echo "kernel=$(uname -r)"
+  echo "commit=$(git -C "$ROOT" rev-parse HEAD)"
+  echo "commit_short=$(git -C "$ROOT" rev-parse --short HEAD)"
+  echo "dirty=$(git -C "$ROOT" status --porcelain --untracked-files=no | wc -l)"
+  echo "program=$("$ROCKCREEP" --version 2>&1 | head -1)"
+  echo "load_at_start=$(cut -d' ' -f1-3 /proc/loadavg)"
+} > "$OUT/environment.txt"
+
+# Order of work: the cheap and the central parts first, so that a run cut
+# short by its time still has them (the report marks what is missing).
+# a. Crushing statistics (Figs. 6-8): A x s grid and the size series.
+log "crushing"
+"$ROCKCREEP" sweep "$OUT/study/crush_grid.toml" --out "$OUT/crush_grid" --jobs 1 --quiet || true
+"$ROCKCREEP" sweep "$OUT/study/crush_grid.toml" --out "$OUT/crush_grid" --collect > "$OUT/crush_grid_collect.log" 2>&1 || true
+"$ROCKCREEP" sweep "$OUT/study/crush_size.toml" --out "$OUT/crush_size" --jobs 1 --quiet || true
+"$ROCKCREEP" sweep "$OUT/study/crush_size.toml" --out "$OUT/crush_size" --collect > "$OUT/crush_size_collect.log" 2>&1 || true
+
+# b. Factor study: every factor at 1.14 MPa (one case at a time; the
+# reference-tolerance row last, it costs most).
+factor_cases() {
+  for c in $($HELPER cases factors "$@"); do
+    "$ROCKCREEP" sweep "$OUT/study/factors.toml" --out "$OUT/factors" --case "$c" --jobs 1 --quiet || true
+  done
+  "$ROCKCREEP" sweep "$OUT/study/factors.toml" --out "$OUT/factors" --collect > "$OUT/factors_collect.log" 2>&1 || true
+}
+log "factor study at 1.14 MPa"
+factor_cases 1.14e6
+
+# c. Calibration on lambda_t at 1.14 MPa: corner probe of the candidate
+# parameters, calibration of the one that reaches the target, prediction.
+log "calibration: corner probe"
+"$ROCKCREEP" sweep "$OUT/study/corners.toml" --out "$OUT/corners" --jobs 1 --quiet || true
+"$ROCKCREEP" sweep "$OUT/study/corners.toml" --out "$OUT/corners" --collect > "$OUT/corners_collect.log" 2>&1 || true
+$HELPER files --stage calibration
+if [ -f "$OUT/study/calibration.toml" ]; then
+  log "calibration: $(grep '^key' "$OUT/study/calibration.toml" | head -1)"
+  "$ROCKCREEP" calibrate "$OUT/study/calibration.toml" --out "$OUT/calibration" --jobs 1 \
+    > "$OUT/calibration.log" 2>&1 || true
+  $HELPER files --stage prediction
+  if [ -f "$OUT/study/prediction.toml" ]; then
+    log "prediction at the seven stresses"
+    "$ROCKCREEP" sweep "$OUT/study/prediction.toml" --out "$OUT/prediction" --jobs 1 --quiet || true
+    "$ROCKCREEP" sweep "$OUT/study/prediction.toml" --out "$OUT/prediction" --collect \
+      > "$OUT/prediction_collect.log" 2>&1 || true
+  fi
+fi
+
+# d. b over 0.54, 1.14, 1.94 MPa: the baseline, then the factors that move
+# lambda_t; then the reference-tolerance row.
+log "factor study: b of the baseline"
+B_FACTORS=baseline factor_cases 0.54e6 1.94e6
+log "factor study: reference tolerances at 1.14 MPa"
+factor_cases 1.14e6 --reference
+log "factor study: b of the factors that move lambda_t"
+factor_cases 0.54e6 1.94e6
+
+# e. Closed-form checks (the ctest subset).
+log "closed-form checks"
+ctest --test-dir "$BUILD_DIR" -R "$($HELPER ctest-regex)" --output-on-failure \
+  > "$OUT/ctest.log" 2>&1 || true
+
+# 5. The report.
+end=$(date +%s)
+echo "wall_s=$((end - start))" >> "$OUT/environment.txt"
+echo "$start $end $((end - start))" >> "$OUT/invocations.txt"
+echo "load_at_end=$(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT/environment.txt"
+log "5/5 report"
+$HELPER report
+log "done in $((end - start)) s: $ROOT/docs/validation.md"

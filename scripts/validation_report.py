@@ -1,0 +1,873 @@
+#!/usr/bin/env python3
+"""Helper of scripts/validate.sh: writes the study files, picks the cases to
+run, and writes docs/validation.md and docs/validation/*.csv from the runs.
+
+    python3 scripts/validation_report.py files --stage base|calibration|prediction
+    python3 scripts/validation_report.py ctest-regex
+    python3 scripts/validation_report.py cases factors STRESS [STRESS...]
+    python3 scripts/validation_report.py report
+
+Reads ROOT (the repository), OUT (the validation directory), ROCKCREEP and the
+seed counts from the environment (validate.sh sets them). Every number of the
+report is read from the run directories, the collected sweep tables, the
+calibration's calibration.json, ctest's log and data/paper_results.toml.
+"""
+import csv
+import json
+import math
+import os
+import pathlib
+import re
+import shutil
+import subprocess
+import sys
+import tomllib
+
+ROOT = pathlib.Path(os.environ.get("ROOT", pathlib.Path(__file__).resolve().parent.parent))
+OUT = pathlib.Path(os.environ.get("OUT", "runs/validation"))
+ROCKCREEP = os.environ.get("ROCKCREEP", str(ROOT / "build" / "rockcreep"))
+SEEDS = int(os.environ.get("SEEDS", "5"))
+PRED_SEEDS = int(os.environ.get("PRED_SEEDS", "3"))
+CAL_SEEDS = int(os.environ.get("CAL_SEEDS", "2"))
+CRUSH_SEEDS = int(os.environ.get("CRUSH_SEEDS", "5"))
+REF_SEEDS = int(os.environ.get("REF_SEEDS", "2"))
+B_MAX = int(os.environ.get("B_MAX", "2"))
+SPECIMEN = os.environ.get("SPECIMEN", "oedometer_small.toml")
+STUDY = OUT / "study"
+
+STRESSES = [0.54e6, 1.14e6, 1.94e6]
+ALL_STRESSES = [0.54e6, 0.74e6, 1.14e6, 1.34e6, 1.54e6, 1.74e6, 1.94e6]
+FAST = {"numerics.profile": "fast"}
+# One factor at a time against the baseline (today's defaults, fast profile).
+FACTORS = [
+    ("baseline", "today's defaults (Table 1, hexagon cells, min_energy, dormant closed cracks, rigid strain)", dict(FAST)),
+    ("elastic", "`test.elastic_strain=true`", {**FAST, "test.elastic_strain": True}),
+    ("text_params", "`crack.parameter_set=text` (K_c 1.0 MPa m^0.5, K_0 0.3 K_c)", {**FAST, "crack.parameter_set": "text"}),
+    ("disk", "`sample.cell_shape=disk`", {**FAST, "sample.cell_shape": "disk"}),
+    ("pair_split", "`contact.bond_load=pair_split`", {**FAST, "contact.bond_load": "pair_split"}),
+    ("box2d", "`contact.bond_load=box2d`", {**FAST, "contact.bond_load": "box2d"}),
+    ("closed_shear", "`crack.closed=shear`", {**FAST, "crack.closed": "shear"}),
+    ("closed_shear_friction", "`crack.closed=shear_friction`", {**FAST, "crack.closed": "shear_friction"}),
+    ("reference", "`numerics.profile=reference` (tolerances / 10, averaged force, motion 1e-3)", {"numerics.profile": "reference"}),
+]
+# Candidate parameters for the lambda_t calibration, probed at one corner each
+# (the baseline is the other): (key, corner, lower bound, upper bound).
+CANDIDATES = [
+    ("crack.n", 100, 25, 100),
+    ("crack.threshold_Pa_sqrt_m", 0.35e6, 0.15e6, 0.35e6),
+    ("crack.A", 0.05, 0.05, 0.1),
+]
+CTEST_SUITES = ["StressIntensity", "Mts", "Charles", "CreepClock", "CrackLength", "MinEnergy",
+                "MinEnergyDisplacement", "BondNetwork", "BondLoads", "Relaxation", "Split", "Cluster",
+                "FitLine", "FitWeibull", "MeanRankSurvival", "FitSizeEffect", "StressLaw", "SizeLaw",
+                "PowerLawFit", "LogTimeSlope", "Oedometer.StrainIsRigidPlusElastic"]
+CRUSH_A = [0.1, 0.3, 0.5, 0.7]
+CRUSH_S = [0.05, 0.1, 0.2]
+
+
+def toml_value(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return f'"{v}"'
+    if isinstance(v, list):
+        return "[" + ", ".join(toml_value(x) for x in v) + "]"
+    return repr(v)
+
+
+def paper():
+    return tomllib.loads((ROOT / "data" / "paper_results.toml").read_text())
+
+
+def paper_fit(label="dem_scale_1"):
+    for f in paper()["lambda_t_fit"]:
+        if f["label"] == label:
+            return f
+    raise KeyError(label)
+
+
+def paper_lambda(stress_pa, label="dem_scale_1"):
+    f = paper_fit(label)
+    return f["a"] * (stress_pa / 1e6) ** f["b"]
+
+
+def eq16(d_max_m):
+    law = paper()["lambda_t_size_law"][0]
+    d = d_max_m / law["size_unit_m"]
+    return law["a_coefficient"] * d ** law["a_exponent"], law["b_slope"] * math.log(d) + law["b_intercept"]
+
+
+def write(path, text):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.exists() or path.read_text() != text:
+        path.write_text(text)
+
+
+def sweep_text(scenario, seeds, fixed, rows=None, vary=None, comment=""):
+    lines = [f"# {comment}" if comment else "# written by scripts/validate.sh",
+             f'scenario = "{ROOT / "scenarios" / scenario}"', f"seeds = {seeds}", "", "[set]"]
+    lines += [f"{k} = {toml_value(v)}" for k, v in fixed.items()]
+    if vary:
+        lines += ["", "[vary]"] + [f"{k} = {toml_value(v)}" for k, v in vary.items()]
+    for row in rows or []:
+        lines += ["", "[[rows]]"] + [f"{k} = {toml_value(v)}" for k, v in row.items()]
+    return "\n".join(lines) + "\n"
+
+
+QUIET_OEDO = {"output.vtk": False, "output.tables": False}
+QUIET_CRUSH = {"output.vtk": False, "output.curves": False, "output.tables": False, "test.threads": 1}
+
+
+def read_csv(path):
+    if not pathlib.Path(path).exists():
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def num(x):
+    try:
+        v = float(x)
+        return v if math.isfinite(v) else None
+    except (TypeError, ValueError):
+        return None
+
+
+def corner_results():
+    """Per candidate: mean and se of lambda_t_paper_t1 at its corner (corner sweep)."""
+    groups = read_csv(OUT / "corners" / "sweep_groups.csv")
+    out = {}
+    for g in groups:
+        for key, corner, *_ in CANDIDATES:
+            if g.get(key, "") not in ("", None) and num(g[key]) is not None and abs(num(g[key]) - corner) < 1e-9 * max(1, abs(corner)):
+                out[key] = g
+    return out
+
+
+def factor_groups():
+    """Per factor name and stress: the group row of the factor sweep."""
+    groups = read_csv(OUT / "factors" / "sweep_groups.csv")
+    by = {}
+    for g in groups:
+        for name, _, sets in FACTORS:
+            if all(str(g.get(k, "")).strip('"') == str(toml_value(v)).strip('"') or
+                   (num(g.get(k)) is not None and isinstance(v, (int, float)) and not isinstance(v, bool) and num(g.get(k)) == v)
+                   for k, v in sets.items()) and \
+               all(g.get(k, "") == "" for k in factor_keys() if k not in sets):
+                by[(name, num(g["test.stress_Pa"]))] = g
+    return by
+
+
+def factor_keys():
+    keys = []
+    for _, _, sets in FACTORS:
+        for k in sets:
+            if k not in keys:
+                keys.append(k)
+    return keys
+
+
+def target_lambda():
+    return paper_lambda(1.14e6)
+
+
+# ---------------------------------------------------------------- files
+
+def stage_base():
+    rows = [sets for _, _, sets in FACTORS]
+    write(STUDY / "factors.toml", sweep_text(
+        SPECIMEN, SEEDS, QUIET_OEDO, rows=rows, vary={"test.stress_Pa": STRESSES},
+        comment="factor study: one factor at a time, three stresses (cases run selectively by validate.sh)"))
+    corner_rows = [{key: corner} for key, corner, *_ in CANDIDATES]
+    write(STUDY / "corners.toml", sweep_text(
+        SPECIMEN, CAL_SEEDS, {**QUIET_OEDO, **FAST, "test.stress_Pa": 1.14e6}, rows=corner_rows,
+        comment="corner probe of the lambda_t calibration candidates"))
+    write(STUDY / "crush_grid.toml", sweep_text(
+        "single_particle_crush.toml", CRUSH_SEEDS, QUIET_CRUSH, vary={"crack.A": CRUSH_A, "crack.s": CRUSH_S},
+        comment="crushing: sigma_0 and m over A and s (Figs. 6-7)"))
+    write(STUDY / "crush_size.toml", sweep_text(
+        "single_particle_size_series.toml", CRUSH_SEEDS, QUIET_CRUSH, vary={"particle.shape": ["c"]},
+        comment="crushing: size effect (Fig. 8), shape c, A 0.5, s 0.1"))
+
+
+def chosen_candidate():
+    """The first candidate whose corner brackets the target with the baseline."""
+    base = factor_groups().get(("baseline", 1.14e6))
+    corners = corner_results()
+    target = target_lambda()
+    base_mean = num(base["lambda_t_paper_t1_mean"]) if base else None
+    for key, corner, lo, hi in CANDIDATES:
+        g = corners.get(key)
+        if not g or base_mean is None:
+            continue
+        m = num(g["lambda_t_paper_t1_mean"])
+        if m is not None and (m - target) * (base_mean - target) <= 0:
+            return key, lo, hi
+    return None
+
+
+def stage_calibration():
+    pick = chosen_candidate()
+    path = STUDY / "calibration.toml"
+    if pick is None:
+        if path.exists():
+            path.unlink()
+        return
+    key, lo, hi = pick
+    text = "\n".join([
+        "# calibration of lambda_t (Eq. 14 as the paper words it) at 1.14 MPa to Table 2, scale 1",
+        f'scenario = "{ROOT / "scenarios" / SPECIMEN}"', f"seeds = {CAL_SEEDS}", "", "[set]",
+        *[f"{k} = {toml_value(v)}" for k, v in {**QUIET_OEDO, **FAST, "test.stress_Pa": 1.14e6}.items()], "",
+        "[[parameter]]", f'key = "{key}"', f"min = {lo!r}", f"max = {hi!r}", "",
+        "[[target]]", 'quantity = "lambda_t_paper_t1"', f"value = {target_lambda():.4g}", f'parameter = "{key}"', "",
+        "[search]", "max_evaluations = 5", "probe_corners = false", ""])
+    write(path, text)
+
+
+def calibration_result():
+    p = OUT / "calibration" / "calibration.json"
+    if not p.exists():
+        return None
+    return json.loads(p.read_text())
+
+
+def stage_prediction():
+    cal = calibration_result()
+    path = STUDY / "prediction.toml"
+    if not cal or not cal.get("parameters"):
+        return
+    par = cal["parameters"][0]
+    fitted = float(f"{par['fitted']:.3g}")
+    write(path, sweep_text(
+        SPECIMEN, PRED_SEEDS, {**QUIET_OEDO, **FAST, par["key"]: fitted}, vary={"test.stress_Pa": ALL_STRESSES},
+        comment=f"prediction: {par['key']} calibrated at 1.14 MPa ({fitted}), the seven stress levels"))
+
+
+def list_cases(sweep):
+    text = subprocess.run([ROCKCREEP, "sweep", str(sweep), "--list"], check=True, capture_output=True,
+                          text=True).stdout
+    cases = []
+    for line in text.splitlines():
+        parts = line.split()
+        if parts and parts[0].isdigit():
+            cases.append({"index": int(parts[0]), "group": int(parts[1]), "name": parts[2], "line": line})
+    return cases
+
+
+def b_factors():
+    env = os.environ.get("B_FACTORS", "auto")
+    if env != "auto":
+        return [x for x in env.split(",") if x]
+    groups = factor_groups()
+    base = groups.get(("baseline", 1.14e6))
+    chosen = ["baseline"]
+    if not base:
+        return chosen
+    bm, bse = num(base["lambda_t_paper_t1_mean"]), num(base["lambda_t_paper_t1_se"]) or 0
+    for name, _, _ in FACTORS[1:]:
+        g = groups.get((name, 1.14e6))
+        if not g or name in ("reference", "elastic"):
+            continue
+        m, se = num(g["lambda_t_paper_t1_mean"]), num(g["lambda_t_paper_t1_se"]) or 0
+        if m is None or bm is None or m <= 0:
+            continue
+        z = (m - bm) / math.hypot(se, bse) if (se or bse) else 0
+        if max(m / bm, bm / m) >= 1.5 or abs(z) >= 2:
+            chosen.append((abs(math.log(m / bm)), name))
+    chosen = ["baseline"] + [n for _, n in sorted(chosen[1:], reverse=True)[:B_MAX]]
+    return chosen
+
+
+def cmd_cases(args):
+    sweep = STUDY / f"{args[0]}.toml"
+    reference = "--reference" in args
+    stresses = [float(s) for s in args[1:] if not s.startswith("--")]
+    if reference:
+        names = ["reference"]
+    elif 1.14e6 in stresses:
+        names = [n for n, _, _ in FACTORS if n != "reference"]
+    else:
+        names = b_factors()
+        if os.environ.get("B_FACTORS", "auto") == "auto":
+            (OUT / "b_factors.txt").write_text(",".join(names) + "\n")
+    picked = []
+    for c in list_cases(sweep):
+        # the group order is rows x stresses
+        row, stress = divmod(c["group"], len(STRESSES))
+        name = FACTORS[row][0]
+        seed = int(re.search(r"seed-(\d+)$", c["name"]).group(1))
+        if STRESSES[stress] in stresses and name in names:
+            if name == "reference" and seed > REF_SEEDS:
+                continue
+            picked.append(str(c["index"]))
+    print(" ".join(picked))
+
+
+# ---------------------------------------------------------------- report
+
+def fmt(x, digits=3):
+    if x is None:
+        return "n/a"
+    if x == 0:
+        return "0"
+    if abs(x) >= 1e4 or abs(x) < 1e-2:
+        return f"{x:.{digits - 1}e}"
+    return f"{x:.{digits}g}"
+
+
+def ms(g, key, digits=3):
+    """mean ± sd (n) of a group's figure."""
+    if not g:
+        return "not run"
+    m, sd, n = num(g.get(f"{key}_mean")), num(g.get(f"{key}_sd")), num(g.get(f"{key}_count"))
+    if m is None:
+        return "n/a"
+    n = int(n or 0)
+    return f"{fmt(m, digits)} ± {fmt(sd, 2) if sd is not None else '–'} ({n})"
+
+
+def ctest_rows():
+    rows = []
+    log = OUT / "ctest.log"
+    if not log.exists():
+        return rows
+    for line in log.read_text().splitlines():
+        m = re.search(r"Test\s+#\d+: (\S+) \.+\**\s*(Passed|Failed|\*\*\*Failed|Not Run|\*\*\*Exception.*?|Skipped)\s+([\d.]+) sec", line)
+        if m:
+            rows.append({"test": m.group(1), "result": "passed" if m.group(2) == "Passed" else m.group(2).strip("*").lower(),
+                         "seconds": m.group(3)})
+    return rows
+
+
+def write_csv(path, rows, fields=None):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not rows:
+        return
+    fields = fields or list(rows[0].keys())
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+
+
+def env_info():
+    info = {}
+    p = OUT / "environment.txt"
+    if p.exists():
+        for line in p.read_text().splitlines():
+            if "=" in line:
+                k, v = line.split("=", 1)
+                info[k] = v
+    return info
+
+
+def run_wall_times(directory):
+    """Sum and count of wall_time_s of the complete runs under a directory."""
+    total, count = 0.0, 0
+    for m in pathlib.Path(directory).glob("**/manifest.json"):
+        try:
+            j = json.loads(m.read_text())
+        except (OSError, ValueError):
+            continue
+        if j.get("status") == "complete" and isinstance(j.get("wall_time_s"), (int, float)) and "kind" in j and j.get("kind") != "calibration":
+            total += j["wall_time_s"]
+            count += 1
+    return total, count
+
+
+def fits_by_series(directory):
+    return {f["series"]: f for f in read_csv(pathlib.Path(directory) / "sweep_fits.csv")}
+
+
+def series_key(sets):
+    """The series text of a factor row as sweep_fits.csv names it (parameters but the stress)."""
+    return sets
+
+
+def find_fit(fits, sets):
+    for series, f in fits.items():
+        ok = True
+        for k, v in sets.items():
+            if f"{k}={toml_value(v)}" not in series and f"{k}={v}" not in series:
+                ok = False
+        others = [k for k in factor_keys() if k not in sets and f"{k}=" in series]
+        if ok and not others:
+            return f
+    return None
+
+
+def ratio_z(g, base, key="lambda_t_paper_t1"):
+    if not g or not base:
+        return None, None
+    m, se = num(g.get(f"{key}_mean")), num(g.get(f"{key}_se")) or 0
+    bm, bse = num(base.get(f"{key}_mean")), num(base.get(f"{key}_se")) or 0
+    if m is None or bm is None or bm == 0:
+        return None, None
+    z = (m - bm) / math.hypot(se, bse) if (se or bse) else None
+    return m / bm, z
+
+
+def cmd_report():
+    docs = ROOT / "docs"
+    csvdir = docs / "validation"
+    csvdir.mkdir(parents=True, exist_ok=True)
+    info = env_info()
+    pap = paper()
+    target = target_lambda()
+    b_paper = paper_fit()["b"]
+    L = []
+    add = L.append
+
+    # ---- timing
+    invocations = []
+    inv_path = OUT / "invocations.txt"
+    if inv_path.exists():
+        for line in inv_path.read_text().splitlines():
+            parts = line.split()
+            if len(parts) >= 3:
+                invocations.append(parts)
+    wall_total = sum(int(p[2]) for p in invocations)
+    runs_wall, runs_count = run_wall_times(OUT)
+
+    add("# Validation against the paper")
+    add("")
+    add("Written by `bash scripts/validate.sh OUTDIR` (issue 11) from the runs it made; "
+        "every number below is read from those runs, ctest's log, and `data/paper_results.toml`. "
+        "Running the command again skips complete runs and rewrites this file.")
+    add("")
+    add(f"- date (UTC): {info.get('date_utc', 'n/a')}")
+    add(f"- machine: {info.get('cpu', 'n/a')}, {info.get('cores', '?')} cores, {info.get('os', '')}, "
+        f"kernel {info.get('kernel', '')}; load average at start {info.get('load_at_start', '?')}, "
+        f"at end {info.get('load_at_end', '?')} (the cores were shared with other jobs: wall times are upper bounds)")
+    add(f"- git commit: `{info.get('commit', 'n/a')}`" + (" (with uncommitted changes)" if info.get("dirty", "0") != "0" else ""))
+    add(f"- program: `{info.get('program', 'n/a')}`")
+    if invocations:
+        add(f"- run time: this invocation {info.get('wall_s', '?')} s; "
+            f"{len(invocations)} invocation(s) of the script, {wall_total} s in all "
+            f"({wall_total / 60:.1f} min wall, one run at a time); "
+            f"the {runs_count} complete runs it used took {runs_wall:.0f} s ({runs_wall / 60:.1f} min) by their manifests")
+    add(f"- specimen of the creep studies: `scenarios/{SPECIMEN}` (60 x 60 mm, 5-10 mm grading), not the issue's "
+        f"120 mm: a 120 mm run costs several times a small one and the budget was about an hour of one core")
+    add(f"- seeds: {SEEDS} per factor point (the reference-tolerance row: {REF_SEEDS}), {CAL_SEEDS} per calibration "
+        f"evaluation, {PRED_SEEDS} per predicted stress, {CRUSH_SEEDS} batches of 30 particles per crushing point; "
+        "± is the sample standard deviation over seeds, (n) the number of complete seeds")
+    add("- equilibrium: `numerics.profile=fast` for every creep run but the reference-tolerance row (README "
+        "\"Speed and accuracy\": the same creep strain and lambda_t as the reference in the ensemble, but more "
+        "failures, z +2.4, and more clusters broken); `output.vtk=false`, `output.tables=false`")
+    add("")
+
+    # ---- 1 ctest
+    rows = ctest_rows()
+    write_csv(csvdir / "closed_form_tests.csv", rows, ["test", "result", "seconds"])
+    passed = sum(r["result"] == "passed" for r in rows)
+    add("## 1. Closed-form checks")
+    add("")
+    add(f"`ctest -R '{ctest_regex()}'`: {passed} of {len(rows)} passed "
+        "(the unit tests against closed forms and hand calculations: SIF, MTS angle, Charles' law growth and "
+        "lifetime, creep clock, min-energy forces and displacements of columns and packings, bond networks, "
+        "splits, the Weibull, Eq. 15 and Eq. 16 fits). CSV: `docs/validation/closed_form_tests.csv`.")
+    add("")
+    add("| test | result | s |")
+    add("| --- | --- | --- |")
+    for r in rows:
+        add(f"| {r['test']} | {r['result']} | {r['seconds']} |")
+    add("")
+
+    # ---- 2 factor study
+    groups = factor_groups()
+    base = groups.get(("baseline", 1.14e6))
+    fits = fits_by_series(OUT / "factors")
+    shutil.copy(OUT / "factors" / "sweep_groups.csv", csvdir / "factor_groups.csv") if (OUT / "factors" / "sweep_groups.csv").exists() else None
+    if (OUT / "factors" / "sweep_fits.csv").exists():
+        shutil.copy(OUT / "factors" / "sweep_fits.csv", csvdir / "factor_fits.csv")
+    if (OUT / "factors" / "sweep_cases.csv").exists():
+        shutil.copy(OUT / "factors" / "sweep_cases.csv", csvdir / "factor_cases.csv")
+    d_max = None
+    for f in fits.values():
+        d_max = num(f.get("d_max_m")) or d_max
+    if d_max is None:
+        for c in read_csv(OUT / "factors" / "sweep_cases.csv"):
+            pass
+    bf = [name for name, _, sets in FACTORS if find_fit(fits, sets)]
+    add("## 2. Factor study (1.14 MPa; b over 0.54, 1.14, 1.94 MPa)")
+    add("")
+    add("One factor at a time against the baseline, `rockcreep sweep` of `OUTDIR/study/factors.toml` "
+        "(rows x the three stresses x seeds, cases run one at a time with `--case`), collected with `--collect`. "
+        f"Every factor ran at 1.14 MPa; 0.54 and 1.94 MPa (for b) only for: {', '.join(bf) if bf else 'none yet'} "
+        "(the baseline and each factor whose lambda_t_paper_t1 at 1.14 MPa differs from the baseline's by a "
+        "factor 1.5 or more or by 2 standard errors: the rest was cut to fit the budget). "
+        "b is the collected Eq. 15 fit (weighted by the seed standard errors, 95 % interval) of `lambda_t` "
+        "(Eq. 14, t1 = first subcritical failure) on the group means. Strains are rigid rearrangement unless "
+        "the row says elastic. Closed-crack models exist (`crack.closed`) and are in the table; the specimen "
+        "factor (the paper's specimen, `oedometer_paper_specimen.toml`, 200 mm) was not run: one run takes "
+        "longer than the whole budget.")
+    add("")
+    add("| factor | lambda_t_paper_t1 | lambda_t_fitted_window | ratio to baseline (z) | b (95 %) | instantaneous strain | creep strain | clusters broken | Hardin B_r | failures |")
+    add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    factor_rows = []
+    for name, text, sets in FACTORS:
+        g = groups.get((name, 1.14e6))
+        r, z = ratio_z(g, base)
+        f = find_fit(fits, sets)
+        b = f"{float(f['b']):.2f} ({float(f['b_low']):.2f} to {float(f['b_high']):.2f})" if f else "not run"
+        rz = f"{r:.2f} ({z:+.1f})" if r is not None and z is not None and name != "baseline" else ("1" if name == "baseline" else "n/a")
+        add(f"| {text} | {ms(g, 'lambda_t_paper_t1')} | {ms(g, 'lambda_t_fitted_window')} | {rz} | {b} | "
+            f"{ms(g, 'instantaneous_strain')} | {ms(g, 'creep_strain')} | {ms(g, 'clusters_broken')} | "
+            f"{ms(g, 'hardin_Br')} | {ms(g, 'failures')} |")
+        row = {"factor": name}
+        for k in ["lambda_t_paper_t1", "lambda_t_fitted_window", "lambda_t", "instantaneous_strain", "creep_strain",
+                  "clusters_broken", "hardin_Br", "failures"]:
+            for s in ["mean", "sd", "count"]:
+                row[f"{k}_{s}"] = g.get(f"{k}_{s}", "") if g else ""
+        row["ratio_lambda_t_paper_t1"] = r if r is not None else ""
+        row["z"] = z if z is not None else ""
+        for k in ["a", "b", "b_low", "b_high", "r2"]:
+            row[f"fit_{k}"] = f.get(k, "") if f else ""
+        factor_rows.append(row)
+    a16, b16 = eq16(d_max) if d_max else (None, None)
+    add(f"| **paper**, Table 2 DEM scale 1 (200 mm, d_max 40 mm) | {fmt(target)} | – | – | {b_paper:.2f} | "
+        "curve only (Fig. 16), \"much larger than creep\" | curve only (Fig. 15) | curve only (Fig. 16a) | not given | not given |")
+    if a16:
+        add(f"| **paper**, Eq. 16 at our d_max = {d_max * 1e3:.0f} mm | {fmt(a16 * 1.14 ** b16)} | – | – | {b16:.2f} | | | | | |")
+    add("")
+    write_csv(csvdir / "factor_table.csv", factor_rows)
+    # per-stress means of the b rows
+    add("lambda_t (Eq. 14) by stress for the rows run at three stresses, mean ± sd (n):")
+    add("")
+    add("| factor | 0.54 MPa | 1.14 MPa | 1.94 MPa | a | b | R^2 |")
+    add("| --- | --- | --- | --- | --- | --- | --- |")
+    for name, text, sets in FACTORS:
+        if name not in bf:
+            continue
+        f = find_fit(fits, sets)
+        cells = [ms(groups.get((name, s)), "lambda_t") for s in STRESSES]
+        add(f"| {name} | " + " | ".join(cells) +
+            (f" | {float(f['a']):.3g} | {float(f['b']):.2f} | {float(f['r2']):.2f} |" if f else " | | | |"))
+    add("")
+    # the instantaneous/creep ratio with elastic strain
+    ge = groups.get(("elastic", 1.14e6))
+    if ge and base:
+        ie, ce = num(ge.get("instantaneous_strain_mean")), num(ge.get("creep_strain_mean"))
+        ib, cb = num(base.get("instantaneous_strain_mean")), num(base.get("creep_strain_mean"))
+        fe, fb = num(ge.get("failures_mean")), num(base.get("failures_mean"))
+        add(f"Instantaneous to creep strain, 1.14 MPa: rigid only {fmt(ib)} / {fmt(cb)} = {fmt(ib / cb if cb else None)}; "
+            f"with the elastic part {fmt(ie)} / {fmt(ce)} = {fmt(ie / ce if ce else None)}. "
+            f"The elastic row is the same trajectory as the baseline (only `axial_strain` differs): "
+            f"failures {fmt(fe)} against {fmt(fb)} (means).")
+        add("")
+
+    # ---- 3 calibration
+    add("## 3. Calibration at 1.14 MPa and prediction of the other stresses")
+    add("")
+    corners = corner_results()
+    add(f"Target: lambda_t_paper_t1 = {fmt(target)} at 1.14 MPa (Table 2, DEM scale 1: "
+        f"{paper_fit()['a']:.3g} x 1.14^{b_paper:.3f}). Corner probe (`OUTDIR/study/corners.toml`, "
+        f"{CAL_SEEDS} seeds, fast profile), each candidate at one end of its range, the baseline at the other:")
+    add("")
+    add("| parameter | baseline value | corner | lambda_t_paper_t1 at the corner | creep strain | failures | brackets the target |")
+    add("| --- | --- | --- | --- | --- | --- | --- |")
+    base_vals = {"crack.n": "25", "crack.threshold_Pa_sqrt_m": "1.5e5 (0.3 K_c)", "crack.A": "0.1"}
+    corner_rows = []
+    bm = num(base.get("lambda_t_paper_t1_mean")) if base else None
+    for key, corner, lo, hi in CANDIDATES:
+        g = corners.get(key)
+        m = num(g.get("lambda_t_paper_t1_mean")) if g else None
+        br = "yes" if (m is not None and bm is not None and (m - target) * (bm - target) <= 0) else ("no" if m is not None else "not run")
+        add(f"| `{key}` | {base_vals.get(key, '')} | {corner:g} | {ms(g, 'lambda_t_paper_t1')} | {ms(g, 'creep_strain')} | "
+            f"{ms(g, 'failures')} | {br} |")
+        corner_rows.append({"parameter": key, "corner": corner, "lambda_t_paper_t1_mean": m or "",
+                            "lambda_t_paper_t1_sd": g.get("lambda_t_paper_t1_sd", "") if g else "",
+                            "count": g.get("lambda_t_paper_t1_count", "") if g else "", "brackets": br})
+    add(f"| (baseline) | | | {ms(base, 'lambda_t_paper_t1')} | {ms(base, 'creep_strain')} | {ms(base, 'failures')} | |")
+    add("")
+    write_csv(csvdir / "calibration_corners.csv", corner_rows)
+    cal = calibration_result()
+    if cal:
+        par = cal["parameters"][0]
+        tgt = cal["targets"][0]
+        add(f"Calibrated `{par['key']}` in [{par['min']:g}, {par['max']:g}] (`rockcreep calibrate`, {CAL_SEEDS} seeds "
+            f"per evaluation, `OUTDIR/study/calibration.toml`): fitted {par['fitted']:.4g}"
+            + (f" ± {par['se']:.2g}" if par.get("se") else "") +
+            f"; lambda_t_paper_t1 there {fmt(tgt['achieved'])} ± {fmt(tgt.get('achieved_sd'))} (sd, n = {tgt['count']}; "
+            f"se {fmt(tgt['achieved_se'])}), met: {tgt['met']}, converged: {cal.get('converged')} "
+            f"({cal.get('stop_reason')}), {len(cal.get('evaluations', []))} evaluations. "
+            "A target is met within one standard error of the seed mean: with this seed scatter that is loose.")
+        add("")
+        add("| evaluation | " + par["key"] + " | lambda_t_paper_t1 mean | se | seeds |")
+        add("| --- | --- | --- | --- | --- |")
+        ev_rows = []
+        for e in cal.get("evaluations", []):
+            x = e["parameters"][par["key"]] if isinstance(e["parameters"], dict) else e["parameters"][0]
+            resp = e["responses"]
+            r0 = resp[tgt["quantity"]] if isinstance(resp, dict) else resp[0]
+            add(f"| {e['index']} | {x:.4g} | {fmt(r0.get('mean'))} | {fmt(r0.get('se'))} | {r0.get('count')} |")
+            ev_rows.append({"evaluation": e["index"], par["key"]: x, "mean": r0.get("mean"), "se": r0.get("se"),
+                            "count": r0.get("count")})
+        add("")
+        write_csv(csvdir / "calibration_evaluations.csv", ev_rows)
+        pg = read_csv(OUT / "prediction" / "sweep_groups.csv")
+        pf = read_csv(OUT / "prediction" / "sweep_fits.csv")
+        if pg:
+            shutil.copy(OUT / "prediction" / "sweep_groups.csv", csvdir / "prediction_groups.csv")
+            if pf:
+                shutil.copy(OUT / "prediction" / "sweep_fits.csv", csvdir / "prediction_fits.csv")
+            fitted = float(f"{par['fitted']:.3g}")
+            add(f"Prediction with `{par['key']}` = {fitted:g} (fast profile, {PRED_SEEDS} seeds per stress, "
+                "`OUTDIR/study/prediction.toml`) against Table 2 DEM scale 1:")
+            add("")
+            add("| stress (MPa) | lambda_t_paper_t1 | lambda_t (Eq. 14) | lambda_t_fitted_window | paper (Table 2) | ours / paper (paper_t1 mean) | creep strain | failures |")
+            add("| --- | --- | --- | --- | --- | --- | --- | --- |")
+            for g in pg:
+                s = num(g["test.stress_Pa"])
+                pl = paper_lambda(s)
+                m = num(g.get("lambda_t_paper_t1_mean"))
+                add(f"| {s / 1e6:.2f} | {ms(g, 'lambda_t_paper_t1')} | {ms(g, 'lambda_t')} | {ms(g, 'lambda_t_fitted_window')} | "
+                    f"{fmt(pl)} | {fmt(m / pl if m else None)} | {ms(g, 'creep_strain')} | {ms(g, 'failures')} |")
+            add("")
+            if pf:
+                f = pf[0]
+                add(f"Eq. 15 fit of the prediction (lambda_t, Eq. 14, seed means weighted): a = {float(f['a']):.3g} "
+                    f"({float(f['a_low']):.3g} to {float(f['a_high']):.3g}), b = {float(f['b']):.2f} "
+                    f"({float(f['b_low']):.2f} to {float(f['b_high']):.2f}), R^2 = {float(f['r2']):.2f}; "
+                    f"the paper: a = {paper_fit()['a']:.3g}, b = {b_paper:.2f}, R^2 = {paper_fit()['r2']:.2f}.")
+                add("")
+    else:
+        add("No calibration ran: no candidate's corner brackets the target (see the table).")
+        add("")
+
+    # ---- 4 crushing
+    add("## 4. Crushing statistics (Figs. 6-8)")
+    add("")
+    cg = read_csv(OUT / "crush_grid" / "sweep_groups.csv")
+    if cg:
+        shutil.copy(OUT / "crush_grid" / "sweep_groups.csv", csvdir / "crush_grid_groups.csv")
+    add(f"`scenarios/single_particle_crush.toml` (shape c, D = 18 mm, 30 particles per batch, random orientation), "
+        f"{CRUSH_SEEDS} batches (seeds) per point; sigma_0 and m by Eq. 12 with the plate distance (the paper's d) "
+        "and with the rigid gap. The paper prints these only as curves (Figs. 6, 7): sigma_0 \"decreases obviously "
+        "with the increase in A, while s has very little effects\"; m \"will increase with the increase in A and "
+        "decrease in s\"; m = 5.7 at A = 0.5, s = 0.1 (Fig. 7 and the size series, Fig. 8), and 3.7 for the creep "
+        "parameters (A = 0.1, s = 0.05).")
+    add("")
+    add("| A | s | sigma_0 plate (MPa) | m plate | sigma_0 rigid gap (MPa) | m rigid gap | paper m |")
+    add("| --- | --- | --- | --- | --- | --- | --- |")
+    crush_m = {}
+    for e in pap.get("crushing", []):
+        crush_m[(e["A"], e["s"])] = e["weibull_m"]
+
+    def mpa(g, key):
+        m, sd = num(g.get(f"{key}_mean")), num(g.get(f"{key}_sd"))
+        return f"{m / 1e6:.1f} ± {sd / 1e6:.1f}" if m is not None and sd is not None else "n/a"
+
+    for g in cg:
+        a, s = num(g["crack.A"]), num(g["crack.s"])
+        add(f"| {a:g} | {s:g} | {mpa(g, 'weibull_sigma0_plate_distance_Pa')} | {ms(g, 'weibull_m_plate_distance')} | "
+            f"{mpa(g, 'weibull_sigma0_Pa')} | {ms(g, 'weibull_m')} | {crush_m.get((a, s), '')} |")
+    add("")
+    trends = crush_trends(cg)
+    if trends:
+        add("Trends over the grid (least-squares slopes of the seed means, per unit of A or s, averaged over the other "
+            "parameter's values):")
+        add("")
+        add("| quantity | d/dA | d/ds | paper |")
+        add("| --- | --- | --- | --- |")
+        for q, label, paper_txt in [("weibull_sigma0_plate_distance_Pa", "sigma_0 plate (MPa)", "d/dA < 0, d/ds ~ 0"),
+                                    ("weibull_sigma0_Pa", "sigma_0 rigid (MPa)", "d/dA < 0, d/ds ~ 0"),
+                                    ("weibull_m_plate_distance", "m plate", "d/dA > 0, d/ds < 0"),
+                                    ("weibull_m", "m rigid", "d/dA > 0, d/ds < 0")]:
+            ta, ts = trends[q]
+            sc = 1e-6 if "sigma0" in q else 1
+            add(f"| {label} | {ta * sc:+.3g} | {ts * sc:+.3g} | {paper_txt} |")
+        add("")
+    # size series
+    size_rows = []
+    for m in sorted((OUT / "crush_size").glob("*/weibull.json")):
+        w = json.loads(m.read_text())
+        se = w.get("size_effect", {})
+        seed = re.search(r"seed-(\d+)", m.parent.name)
+        for d in w.get("by_diameter", []):
+            size_rows.append({"seed": seed.group(1) if seed else "", "diameter_m": d["diameter_m"],
+                              "sigma0_Pa": d.get("sigma0_Pa"), "m": d.get("m"),
+                              "sigma0_plate_Pa": d.get("plate_distance", {}).get("sigma0_Pa"),
+                              "m_plate": d.get("plate_distance", {}).get("m"),
+                              "size_slope": se.get("slope"), "implied_m_3d": se.get("implied_m_3d"),
+                              "implied_m_2d": se.get("implied_m_2d")})
+    write_csv(csvdir / "crush_size.csv", size_rows)
+    if size_rows:
+        add(f"Size series (`scenarios/single_particle_size_series.toml`: shape c, A 0.5, s 0.1, D = 9, 18, 36, 72 mm, "
+            f"{CRUSH_SEEDS} seeds), mean ± sd over seeds:")
+        add("")
+        add("| D (mm) | sigma_0 rigid (MPa) | m rigid | sigma_0 plate (MPa) | m plate |")
+        add("| --- | --- | --- | --- | --- |")
+        for d in sorted({r["diameter_m"] for r in size_rows}):
+            rs = [r for r in size_rows if r["diameter_m"] == d]
+            add(f"| {d * 1e3:g} | {msl([r['sigma0_Pa'] for r in rs], 1e-6)} | {msl([r['m'] for r in rs])} | "
+                f"{msl([r['sigma0_plate_Pa'] for r in rs], 1e-6)} | {msl([r['m_plate'] for r in rs])} |")
+        add("")
+        seeds = {}
+        for r in size_rows:
+            seeds[r["seed"]] = r
+        add(f"Slope of ln sigma (peak, rigid gap) on ln d over all particles of a series: "
+            f"{msl([r['size_slope'] for r in seeds.values()])}; implied m = -3/slope "
+            f"{msl([r['implied_m_3d'] for r in seeds.values()])}, -2/slope {msl([r['implied_m_2d'] for r in seeds.values()])}; "
+            "the paper: a linear decrease of ln sigma with ln d giving m = 5.7 (Fig. 8); self-similar (no size "
+            "effect beyond Eq. 12) would be slope -0.5.")
+        add("")
+
+    # ---- 5 disagreements
+    add("## 5. Disagreements with the paper and their causes, as far as these runs measure them")
+    add("")
+    for para in disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max):
+        add(para)
+        add("")
+    text = "\n".join(L).rstrip() + "\n"
+    (docs / "validation.md").write_text(text)
+    (OUT / "validation.md").write_text(text)
+    print(f"wrote {docs / 'validation.md'}")
+
+
+def msl(values, scale=1.0):
+    v = [float(x) * scale for x in values if x is not None and num(x) is not None]
+    if not v:
+        return "n/a"
+    m = sum(v) / len(v)
+    sd = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else 0.0
+    return f"{m:.3g} ± {sd:.2g} ({len(v)})"
+
+
+def slope(xs, ys):
+    n = len(xs)
+    if n < 2:
+        return None
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx else None
+
+
+def crush_trends(cg):
+    if not cg:
+        return None
+    out = {}
+    for q in ["weibull_sigma0_plate_distance_Pa", "weibull_sigma0_Pa", "weibull_m_plate_distance", "weibull_m"]:
+        da, ds = [], []
+        for s in CRUSH_S:
+            pts = [(num(g["crack.A"]), num(g[f"{q}_mean"])) for g in cg if num(g["crack.s"]) == s and num(g[f"{q}_mean"]) is not None]
+            v = slope([p[0] for p in pts], [p[1] for p in pts])
+            if v is not None:
+                da.append(v)
+        for a in CRUSH_A:
+            pts = [(num(g["crack.s"]), num(g[f"{q}_mean"])) for g in cg if num(g["crack.A"]) == a and num(g[f"{q}_mean"]) is not None]
+            v = slope([p[0] for p in pts], [p[1] for p in pts])
+            if v is not None:
+                ds.append(v)
+        out[q] = (sum(da) / len(da) if da else float("nan"), sum(ds) / len(ds) if ds else float("nan"))
+    return out
+
+
+def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max):
+    """Paragraphs stating each disagreement with the numbers measured above."""
+    out = []
+    target = target_lambda()
+    b_paper = paper_fit()["b"]
+    if base:
+        bm = num(base["lambda_t_paper_t1_mean"])
+        out.append(f"**lambda_t at 1.14 MPa is {bm / target:.1f} times the paper's** (baseline {fmt(bm)}, "
+                   f"Table 2 {fmt(target)}; small specimen, fast profile). Factors measured:")
+        moved, not_moved = [], []
+        for name, text, _ in FACTORS[1:]:
+            r, z = ratio_z(groups.get((name, 1.14e6)), base)
+            if r is None:
+                continue
+            (moved if (z is not None and abs(z) >= 2) else not_moved).append(f"{name} x{r:.2f} (z {z:+.1f})" if z is not None else f"{name} x{r:.2f}")
+        out.append("- changes beyond 2 standard errors: " + (", ".join(moved) if moved else "none") + ".")
+        out.append("- within 2 standard errors of the baseline: " + (", ".join(not_moved) if not_moved else "none") +
+                   ". With the seed scatter of this specimen (coefficient of variation of lambda_t about "
+                   f"{(num(base['lambda_t_paper_t1_sd']) or 0) / bm:.1f} at {int(num(base['lambda_t_paper_t1_count']) or 0)} seeds) "
+                   "a factor of 1.5 is about what 5 seeds can resolve; none of the listed model choices brings "
+                   f"lambda_t down by the factor {bm / target:.0f} needed." if bm else "")
+        if corners:
+            reach = [f"`{k}` = {c:g}: {fmt(num(corners[k]['lambda_t_paper_t1_mean']))}" for k, c, *_ in CANDIDATES if k in corners]
+            out.append("- parameters that do (corner probe): " + "; ".join(reach) + ". Physically lambda_t is the "
+                       "creep strain per e-fold of time, and Charles' law spreads the lifetimes of cracks at K_e/K_c "
+                       "over n ln(K_c/K_e) e-folds, so a larger n or a K_0 closer to K_c lowers it; crack.A at its "
+                       "lower bound does not get near.")
+    b_base = find_fit(fits, FACTORS[0][2])
+    if b_base:
+        out.append(f"**b is flat**: baseline b = {float(b_base['b']):.2f} ({float(b_base['b_low']):.2f} to "
+                   f"{float(b_base['b_high']):.2f}) against the paper's {b_paper:.2f} (scale 1)"
+                   + (f" and Eq. 16's {eq16(d_max)[1]:.2f} at our d_max" if d_max else "") + ". "
+                   "Other rows with a b: " + ", ".join(
+                       f"{n} {float(find_fit(fits, s)['b']):.2f}" for n, _, s in FACTORS[1:] if find_fit(fits, s)) + ".")
+        if cal:
+            pf = read_csv(OUT / "prediction" / "sweep_fits.csv")
+            if pf:
+                out.append(f"With the calibrated `{cal['parameters'][0]['key']}` the prediction's b is "
+                           f"{float(pf[0]['b']):.2f} ({float(pf[0]['b_low']):.2f} to {float(pf[0]['b_high']):.2f}): "
+                           "calibrating the level at one stress "
+                           + ("does not give the paper's stress dependence." if float(pf[0]['b_high']) < b_paper or float(pf[0]['b_low']) > b_paper
+                              else "gives a b whose interval holds the paper's."))
+    ge = groups.get(("elastic", 1.14e6))
+    if ge and base:
+        ie, ce = num(ge.get("instantaneous_strain_mean")), num(ge.get("creep_strain_mean"))
+        ib, cb = num(base.get("instantaneous_strain_mean")), num(base.get("creep_strain_mean"))
+        out.append(f"**Instantaneous against creep strain**: rigid only the instantaneous strain is {fmt(ib)} and the "
+                   f"creep strain {fmt(cb)} (ratio {fmt(ib / cb if cb else None)}); with the elastic part "
+                   f"{fmt(ie)} and {fmt(ce)} (ratio {fmt(ie / ce if ce else None)}). The paper has the instantaneous "
+                   "part much larger than the creep part; the elastic strain gives that, but "
+                   + ("its creep part is negative: the Clapeyron elastic strain falls as bonds break "
+                      "(README \"Elastic strain\"), not a physical creep, so lambda_t with elastic strain is not "
+                      "comparable either." if ce is not None and ce < 0 else
+                      "the elastic part also changes during creep (README \"Elastic strain\")."))
+    if trends:
+        ta, ts = trends["weibull_m_plate_distance"]
+        sa, ss = trends["weibull_sigma0_plate_distance_Pa"]
+        ms_ = [num(g["weibull_m_plate_distance_mean"]) for g in cg if num(g["weibull_m_plate_distance_mean"]) is not None]
+        out.append(f"**Crushing**: sigma_0 falls with A ({sa / 1e6:+.3g} MPa per unit A, plate distance) "
+                   f"{'as' if sa < 0 else 'unlike'} the paper, and moves by {ss / 1e6:+.3g} MPa per unit s. "
+                   f"m (plate distance) ranges {min(ms_):.2f}-{max(ms_):.2f} over the grid against the paper's 5.7 "
+                   f"at A 0.5, s 0.1 and 3.7 at A 0.1, s 0.05; its slope on A is {ta:+.3g}, on s {ts:+.3g} "
+                   "(the paper: rising with A, falling with s). Why m is low is not measured here; README \"How a "
+                   "crushing test runs\" and `../shared/DESIGN.md` put it on how the particle rests between the "
+                   "platens (random orientation, rigid cells) and on the scatter of the elastic shortening.")
+    if size_rows:
+        seeds = {}
+        for r in size_rows:
+            seeds[r["seed"]] = r
+        sl = [float(r["size_slope"]) for r in seeds.values() if r["size_slope"] is not None]
+        if sl:
+            m_ = sum(sl) / len(sl)
+            out.append(f"**Size effect**: ln sigma falls with ln d at slope {m_:.3f} (mean over seeds), implied m "
+                       f"= -3/slope {-3 / m_:.1f}, against the paper's 5.7 from Fig. 8.")
+    out.append("**Not measured here**: the paper's specimen (550 clusters, porosity 0.33, 200 mm) and the 120 mm "
+               "specimen of the issue (budget); the paper's creep curves (Figs. 10, 15, 21), which are not "
+               "digitised, so instantaneous strain, clusters broken and B_r have no paper number to stand beside; "
+               "whether the fast profile's extra failures bias any factor differently from the baseline (it is the "
+               "same profile in every row but the reference one).")
+    return out
+
+
+def ctest_regex():
+    return "^(" + "|".join(s.replace(".", "\\.") + ("" if "." in s else "\\.") for s in CTEST_SUITES) + ")"
+
+
+def main():
+    args = sys.argv[1:]
+    if not args:
+        print(__doc__)
+        return 2
+    if args[0] == "files":
+        stage = args[2] if len(args) > 2 else "base"
+        {"base": stage_base, "calibration": stage_calibration, "prediction": stage_prediction}[stage]()
+    elif args[0] == "ctest-regex":
+        print(ctest_regex())
+    elif args[0] == "cases":
+        cmd_cases(args[1:])
+    elif args[0] == "report":
+        cmd_report()
+    else:
+        print(__doc__)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
