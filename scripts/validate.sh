@@ -25,6 +25,8 @@
 #                  the baseline and every factor whose lambda_t at 1.14 MPa
 #                  differs from the baseline's by a factor of 1.5 or by 2 se,
 #                  at most B_MAX (default 2) of them, the largest changes first)
+#   LARGE_SEEDS    seeds of the baseline on the 120 mm specimen (default 2;
+#                  about 5 minutes each; 0 skips it)
 #   SPECIMEN       scenario of the factor study (default oedometer_small.toml)
 set -euo pipefail
 
@@ -44,11 +46,12 @@ PRED_SEEDS=${PRED_SEEDS:-3}
 CAL_SEEDS=${CAL_SEEDS:-2}
 REF_SEEDS=${REF_SEEDS:-2}
 B_MAX=${B_MAX:-2}
+LARGE_SEEDS=${LARGE_SEEDS:-2}
 CRUSH_SEEDS=${CRUSH_SEEDS:-5}
 SPECIMEN=${SPECIMEN:-oedometer_small.toml}
 PY=/usr/bin/python3
 HELPER="$PY $ROOT/scripts/validation_report.py"
-export ROOT OUT ROCKCREEP BUILD_DIR SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX CRUSH_SEEDS SPECIMEN
+export ROOT OUT ROCKCREEP BUILD_DIR SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX LARGE_SEEDS CRUSH_SEEDS SPECIMEN
 
 [ -x "$ROCKCREEP" ] || { echo "validate.sh: no program at $ROCKCREEP (build first)" >&2; exit 2; }
 start=$(date +%s)
@@ -132,7 +135,15 @@ factor_cases 1.14e6 --reference
 log "factor study: b of the factors that move lambda_t"
 factor_cases 0.54e6 1.94e6
 
-# e. Closed-form checks (the ctest subset).
+# e. The baseline on the 120 mm specimen (5-40 mm grading), 1.14 MPa,
+# LARGE_SEEDS seeds (0: skipped): whether the small specimen's lambda_t holds.
+if [ "$LARGE_SEEDS" -gt 0 ]; then
+  log "120 mm specimen, baseline at 1.14 MPa"
+  "$ROCKCREEP" sweep "$OUT/study/large.toml" --out "$OUT/large" --jobs 1 --quiet || true
+  "$ROCKCREEP" sweep "$OUT/study/large.toml" --out "$OUT/large" --collect > "$OUT/large_collect.log" 2>&1 || true
+fi
+
+# f. Closed-form checks (the ctest subset).
 log "closed-form checks"
 ctest --test-dir "$BUILD_DIR" -R "$($HELPER ctest-regex)" --output-on-failure \
   > "$OUT/ctest.log" 2>&1 || true

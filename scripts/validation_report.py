@@ -32,6 +32,7 @@ CAL_SEEDS = int(os.environ.get("CAL_SEEDS", "2"))
 CRUSH_SEEDS = int(os.environ.get("CRUSH_SEEDS", "5"))
 REF_SEEDS = int(os.environ.get("REF_SEEDS", "2"))
 B_MAX = int(os.environ.get("B_MAX", "2"))
+LARGE_SEEDS = int(os.environ.get("LARGE_SEEDS", "2"))
 SPECIMEN = os.environ.get("SPECIMEN", "oedometer_small.toml")
 STUDY = OUT / "study"
 
@@ -182,6 +183,10 @@ def stage_base():
     write(STUDY / "corners.toml", sweep_text(
         SPECIMEN, CAL_SEEDS, {**QUIET_OEDO, **FAST, "test.stress_Pa": 1.14e6}, rows=corner_rows,
         comment="corner probe of the lambda_t calibration candidates"))
+    write(STUDY / "large.toml", sweep_text(
+        "oedometer_creep.toml", max(LARGE_SEEDS, 1),
+        {**QUIET_OEDO, **FAST, "sample.width_m": 0.12, "sample.height_m": 0.12, "test.stress_Pa": 1.14e6},
+        comment="the baseline on the issue's 120 mm specimen (5-40 mm grading) at 1.14 MPa"))
     write(STUDY / "crush_grid.toml", sweep_text(
         "single_particle_crush.toml", CRUSH_SEEDS, QUIET_CRUSH, vary={"crack.A": CRUSH_A, "crack.s": CRUSH_S},
         comment="crushing: sigma_0 and m over A and s (Figs. 6-7)"))
@@ -273,9 +278,10 @@ def b_factors():
             continue
         z = (m - bm) / math.hypot(se, bse) if (se or bse) else 0
         if max(m / bm, bm / m) >= 1.5 or abs(z) >= 2:
-            chosen.append((abs(math.log(m / bm)), name))
-    chosen = ["baseline"] + [n for _, n in sorted(chosen[1:], reverse=True)[:B_MAX]]
-    return chosen
+            chosen.append((abs(math.log(m / bm)), num(g.get("failures_mean")) or 0, name))
+    # the B_MAX largest changes, run in order of cost (failures at 1.14 MPa)
+    picked = sorted(chosen[1:], reverse=True)[:B_MAX]
+    return ["baseline"] + [n for _, _, n in sorted(picked, key=lambda p: p[1])]
 
 
 def cmd_cases(args):
@@ -511,6 +517,8 @@ def cmd_report():
         f = find_fit(fits, sets)
         b = f"{float(f['b']):.2f} ({float(f['b_low']):.2f} to {float(f['b_high']):.2f})" if f else "not run"
         rz = f"{r:.2f} ({z:+.1f})" if r is not None and z is not None and name != "baseline" else ("1" if name == "baseline" else "n/a")
+        if name == "elastic" and r is not None:
+            rz = f"{r:.2f} (the baseline's runs)"
         add(f"| {text} | {ms(g, 'lambda_t_paper_t1')} | {ms(g, 'lambda_t_fitted_window')} | {rz} | {b} | "
             f"{ms(g, 'instantaneous_strain')} | {ms(g, 'creep_strain')} | {ms(g, 'clusters_broken')} | "
             f"{ms(g, 'hardin_Br')} | {ms(g, 'failures')} |")
@@ -544,6 +552,27 @@ def cmd_report():
         add(f"| {name} | " + " | ".join(cells) +
             (f" | {float(f['a']):.3g} | {float(f['b']):.2f} | {float(f['r2']):.2f} |" if f else " | | | |"))
     add("")
+    # where the stress dependence goes: creep strain and e-folds of time by stress
+    cases = read_csv(OUT / "factors" / "sweep_cases.csv")
+    if bf:
+        add("What lambda_t = creep strain / ln(t2/t1) is made of, by stress (means over seeds; e-folds = "
+            "creep_strain / lambda_t_paper_t1 per seed, i.e. ln(t2/t1) of Eq. 14 as the paper words it):")
+        add("")
+        add("| factor | stress (MPa) | instantaneous strain | creep strain | e-folds ln(t2/t1) | failures | clusters broken |")
+        add("| --- | --- | --- | --- | --- | --- | --- |")
+        for name, text, sets in FACTORS:
+            if name not in bf:
+                continue
+            for st in STRESSES:
+                g = groups.get((name, st))
+                if not g:
+                    continue
+                idx = g["group"]
+                ef = [num(c["creep_strain"]) / num(c["lambda_t_paper_t1"]) for c in cases
+                      if c["group"] == idx and c["status"] == "complete" and num(c["lambda_t_paper_t1"])]
+                add(f"| {name} | {st / 1e6:.2f} | {ms(g, 'instantaneous_strain')} | {ms(g, 'creep_strain')} | "
+                    f"{msl(ef)} | {ms(g, 'failures')} | {ms(g, 'clusters_broken')} |")
+        add("")
     # the instantaneous/creep ratio with elastic strain
     ge = groups.get(("elastic", 1.14e6))
     if ge and base:
@@ -554,6 +583,27 @@ def cmd_report():
             f"with the elastic part {fmt(ie)} / {fmt(ce)} = {fmt(ie / ce if ce else None)}. "
             f"The elastic row is the same trajectory as the baseline (only `axial_strain` differs): "
             f"failures {fmt(fe)} against {fmt(fb)} (means).")
+        add("")
+
+    # ---- 2b the 120 mm specimen
+    lg = read_csv(OUT / "large" / "sweep_groups.csv")
+    if lg:
+        shutil.copy(OUT / "large" / "sweep_groups.csv", csvdir / "large_groups.csv")
+        g = lg[0]
+        lc = [c for c in read_csv(OUT / "large" / "sweep_cases.csv")]
+        done = sum(c.get("status") == "complete" for c in lc)
+        add(f"The baseline on the issue's 120 mm specimen (`oedometer_creep.toml` with `sample.width_m` = "
+            f"`sample.height_m` = 0.12, 5-40 mm grading, fast profile, 1.14 MPa; {done} of {len(lc)} seeds complete"
+            + (", **partial**" if done < len(lc) else "") + "):")
+        add("")
+        add("| specimen | lambda_t_paper_t1 | lambda_t_fitted_window | instantaneous strain | creep strain | clusters broken | Hardin B_r | failures |")
+        add("| --- | --- | --- | --- | --- | --- | --- | --- |")
+        for label, gg in [("60 mm, 5-10 mm (baseline above)", base), ("120 mm, 5-40 mm", g)]:
+            add(f"| {label} | {ms(gg, 'lambda_t_paper_t1')} | {ms(gg, 'lambda_t_fitted_window')} | "
+                f"{ms(gg, 'instantaneous_strain')} | {ms(gg, 'creep_strain')} | {ms(gg, 'clusters_broken')} | "
+                f"{ms(gg, 'hardin_Br')} | {ms(gg, 'failures')} |")
+        a40, b40 = eq16(0.04)
+        add(f"| paper, Table 2 scale 1 (200 mm, 5-40 mm) | {fmt(target)} | | | | | | |")
         add("")
 
     # ---- 3 calibration
@@ -716,8 +766,14 @@ def cmd_report():
     # ---- 5 disagreements
     add("## 5. Disagreements with the paper and their causes, as far as these runs measure them")
     add("")
+    blocks = []
     for para in disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max):
-        add(para)
+        if para.startswith("\x00") and blocks:
+            blocks[-1] += "\n" + para[1:]
+        else:
+            blocks.append(para.lstrip("\x00"))
+    for block in blocks:
+        add(block)
         add("")
     text = "\n".join(L).rstrip() + "\n"
     (docs / "validation.md").write_text(text)
@@ -777,19 +833,43 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
             r, z = ratio_z(groups.get((name, 1.14e6)), base)
             if r is None:
                 continue
-            (moved if (z is not None and abs(z) >= 2) else not_moved).append(f"{name} x{r:.2f} (z {z:+.1f})" if z is not None else f"{name} x{r:.2f}")
-        out.append("- changes beyond 2 standard errors: " + (", ".join(moved) if moved else "none") + ".")
-        out.append("- within 2 standard errors of the baseline: " + (", ".join(not_moved) if not_moved else "none") +
+            if name == "elastic" and z is not None:
+                z = None  # the same runs as the baseline, another strain column: not independent samples
+            (moved if (z is not None and abs(z) >= 2) or (name == "elastic" and max(r, 1 / r) >= 1.5) else not_moved).append(
+                f"{name} x{r:.2f} (z {z:+.1f})" if z is not None else f"{name} x{r:.2f} (the baseline's runs with the elastic strain added)")
+        out.append("\x00- changes beyond 2 standard errors: " + (", ".join(moved) if moved else "none") + ".")
+        out.append("\x00- within 2 standard errors of the baseline: " + (", ".join(not_moved) if not_moved else "none") +
                    ". With the seed scatter of this specimen (coefficient of variation of lambda_t about "
                    f"{(num(base['lambda_t_paper_t1_sd']) or 0) / bm:.1f} at {int(num(base['lambda_t_paper_t1_count']) or 0)} seeds) "
                    "a factor of 1.5 is about what 5 seeds can resolve; none of the listed model choices brings "
                    f"lambda_t down by the factor {bm / target:.0f} needed." if bm else "")
         if corners:
-            reach = [f"`{k}` = {c:g}: {fmt(num(corners[k]['lambda_t_paper_t1_mean']))}" for k, c, *_ in CANDIDATES if k in corners]
-            out.append("- parameters that do (corner probe): " + "; ".join(reach) + ". Physically lambda_t is the "
-                       "creep strain per e-fold of time, and Charles' law spreads the lifetimes of cracks at K_e/K_c "
-                       "over n ln(K_c/K_e) e-folds, so a larger n or a K_0 closer to K_c lowers it; crack.A at its "
-                       "lower bound does not get near.")
+            bc, bfl = num(base.get("creep_strain_mean")), num(base.get("failures_mean"))
+            for key, corner, *_ in CANDIDATES:
+                g = corners.get(key)
+                if not g:
+                    continue
+                m, c, f = num(g["lambda_t_paper_t1_mean"]), num(g["creep_strain_mean"]), num(g["failures_mean"])
+                e = num(g.get("end_time_s_mean"))
+                out.append(f"\x00- corner `{key}` = {corner:g} ({int(num(g['lambda_t_paper_t1_count']) or 0)} seeds): "
+                           f"lambda_t_paper_t1 {fmt(m)} ({fmt(m / target)} x the paper), creep strain {fmt(c)} "
+                           f"(baseline {fmt(bc)}), failures {fmt(f)} (baseline {fmt(bfl)}), runs ending at "
+                           f"{fmt(e)} s on average.")
+            gn, gk = corners.get("crack.n"), corners.get("crack.threshold_Pa_sqrt_m")
+            if gn and gk and gn.get("creep_strain_mean") == gk.get("creep_strain_mean") and \
+                    gn.get("failures_mean") == gk.get("failures_mean"):
+                out.append("\x00  n = 100 and K_0 = 0.35e6 (0.7 K_c) give the same strains and failures on these seeds: "
+                           "with n = 100 a crack below about 0.7 K_c needs more than 1e10 s (its life scales as "
+                           "(K_c/K_e)^n), so it is excluded as K_0 = 0.7 K_c excludes it; K_0's lambda_t is larger "
+                           "only because with n = 25 those failures all happen within about a second, so "
+                           "ln(t2/t1) is small.")
+            if gn and base:
+                rc = num(gn["creep_strain_mean"]) / num(base["creep_strain_mean"])
+                rl = num(gn["lambda_t_paper_t1_mean"]) / num(base["lambda_t_paper_t1_mean"])
+                out.append(f"\x00  At n = 100 the creep strain is {fmt(rc)} of the baseline's and lambda_t {fmt(rl)} of it: "
+                           "the target is reached by removing most of the creep (the cracks that would fail within "
+                           "1e10 s), not by spreading the same strain over more e-folds of time. crack.A at its "
+                           "lower bound 0.05 does not get near; Charles' law exponent n is calibrated in section 3.")
     b_base = find_fit(fits, FACTORS[0][2])
     if b_base:
         out.append(f"**b is flat**: baseline b = {float(b_base['b']):.2f} ({float(b_base['b_low']):.2f} to "
@@ -809,10 +889,14 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
     if ge and base:
         ie, ce = num(ge.get("instantaneous_strain_mean")), num(ge.get("creep_strain_mean"))
         ib, cb = num(base.get("instantaneous_strain_mean")), num(base.get("creep_strain_mean"))
+        neg = [c for c in read_csv(OUT / "factors" / "sweep_cases.csv")
+               if c["group"] == ge["group"] and c["status"] == "complete" and (num(c["creep_strain"]) or 0) < 0]
         out.append(f"**Instantaneous against creep strain**: rigid only the instantaneous strain is {fmt(ib)} and the "
                    f"creep strain {fmt(cb)} (ratio {fmt(ib / cb if cb else None)}); with the elastic part "
                    f"{fmt(ie)} and {fmt(ce)} (ratio {fmt(ie / ce if ce else None)}). The paper has the instantaneous "
                    "part much larger than the creep part; the elastic strain gives that, but "
+                   + (f"in {len(neg)} of {int(num(ge['creep_strain_count']) or 0)} seeds the creep strain is negative "
+                      "(the elastic part falls during creep by more than the rigid part grows): " if neg else "")
                    + ("its creep part is negative: the Clapeyron elastic strain falls as bonds break "
                       "(README \"Elastic strain\"), not a physical creep, so lambda_t with elastic strain is not "
                       "comparable either." if ce is not None and ce < 0 else
@@ -821,6 +905,16 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
         ta, ts = trends["weibull_m_plate_distance"]
         sa, ss = trends["weibull_sigma0_plate_distance_Pa"]
         ms_ = [num(g["weibull_m_plate_distance_mean"]) for g in cg if num(g["weibull_m_plate_distance_mean"]) is not None]
+        spread = []
+        for a in CRUSH_A:
+            vals = [(num(g["weibull_m_plate_distance_mean"]), num(g["weibull_m_plate_distance_sd"])) for g in cg if num(g["crack.A"]) == a]
+            vals = [v for v in vals if v[0] is not None]
+            if vals:
+                spread.append((max(v[0] for v in vals) - min(v[0] for v in vals), max(v[1] or 0 for v in vals)))
+        tr, trs = trends["weibull_m"]
+        crush_extra = (f"\x00At fixed A, m (plate distance) varies over s by at most {max(x for x, _ in spread):.2f}, while "
+                   f"its seed sd is up to {max(y for _, y in spread):.2f}: no s effect is resolved. With the rigid gap "
+                   f"m is flat in A ({tr:+.3g}) and s ({trs:+.3g}) at about 2.")
         out.append(f"**Crushing**: sigma_0 falls with A ({sa / 1e6:+.3g} MPa per unit A, plate distance) "
                    f"{'as' if sa < 0 else 'unlike'} the paper, and moves by {ss / 1e6:+.3g} MPa per unit s. "
                    f"m (plate distance) ranges {min(ms_):.2f}-{max(ms_):.2f} over the grid against the paper's 5.7 "
@@ -828,6 +922,7 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                    "(the paper: rising with A, falling with s). Why m is low is not measured here; README \"How a "
                    "crushing test runs\" and `../shared/DESIGN.md` put it on how the particle rests between the "
                    "platens (random orientation, rigid cells) and on the scatter of the elastic shortening.")
+        out.append(crush_extra)
     if size_rows:
         seeds = {}
         for r in size_rows:
@@ -835,8 +930,16 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
         sl = [float(r["size_slope"]) for r in seeds.values() if r["size_slope"] is not None]
         if sl:
             m_ = sum(sl) / len(sl)
-            out.append(f"**Size effect**: ln sigma falls with ln d at slope {m_:.3f} (mean over seeds), implied m "
-                       f"= -3/slope {-3 / m_:.1f}, against the paper's 5.7 from Fig. 8.")
+            out.append(f"**Size effect**: ln sigma (rigid gap) falls with ln d at slope {m_:.3f} (mean over seeds), "
+                       f"implied m = -3/slope {-3 / m_:.1f}, close to the paper's 5.7 (Fig. 8). That agreement is "
+                       "not a Weibull size effect: with crack lengths proportional to d (A and s are ratios) and "
+                       "Box2D's length unit the cell radius, linear elastic fracture makes the failure stress "
+                       "scale as K_c / sqrt(l), i.e. d^-0.5, whatever the scatter; -3/(-0.5) = 6. The within-size "
+                       f"m of the same batches (rigid gap) is {msl([r['m'] for r in size_rows])} over all sizes, "
+                       f"so the two readings of m that the paper finds equal (5.7 and 5.7) are "
+                       f"{sum(float(r['m']) for r in size_rows) / len(size_rows):.1f} and {-3 / m_:.1f} here. With "
+                       "the plate distance sigma_0 does not follow d^-0.5 (the contact springs, kn fixed per metre, "
+                       "shorten small particles relatively more), see the table.")
     out.append("**Not measured here**: the paper's specimen (550 clusters, porosity 0.33, 200 mm) and the 120 mm "
                "specimen of the issue (budget); the paper's creep curves (Figs. 10, 15, 21), which are not "
                "digitised, so instantaneous strain, clusters broken and B_r have no paper number to stand beside; "
