@@ -16,15 +16,15 @@
 #                  if you rebuild while this runs)
 #   BUILD_DIR      the build directory for the ctest subset (default build)
 #   SEEDS          seeds per factor point (default 5)
-#   PRED_SEEDS     seeds per stress of the calibrated prediction (default 3)
+#   PRED_SEEDS     seeds per stress of the calibrated prediction (default 5)
 #   CAL_SEEDS      seeds per calibration evaluation and corner (default 2)
-#   REF_SEEDS      seeds of the reference-tolerance row (default 2: it costs
-#                  about ten times a fast run)
+#   REF_SEEDS      seeds of the reference-tolerance row (default 5; a run costs
+#                  about five times a fast one)
 #   CRUSH_SEEDS    seeds (batches of 30 particles) per crushing point (default 5)
 #   B_FACTORS      factor rows run at 0.54 and 1.94 MPa for b (default: auto,
-#                  the baseline and every factor whose lambda_t at 1.14 MPa
-#                  differs from the baseline's by a factor of 1.5 or by 2 se,
-#                  at most B_MAX (default 2) of them, the largest changes first)
+#                  of the factors whose lambda_t at 1.14 MPa differs from the
+#                  baseline's by a factor of 1.5 or by 2 se, the B_MAX
+#                  (default 1) cheapest; the baseline runs all seven stresses)
 #   LARGE_SEEDS    seeds of the baseline on the 120 mm specimen (default 2;
 #                  about 5 minutes each; 0 skips it)
 #   SPECIMEN       scenario of the factor study (default oedometer_small.toml)
@@ -42,10 +42,10 @@ OUT=$(cd "$1" && pwd)
 ROCKCREEP=${ROCKCREEP:-$ROOT/build/rockcreep}
 BUILD_DIR=${BUILD_DIR:-$ROOT/build}
 SEEDS=${SEEDS:-5}
-PRED_SEEDS=${PRED_SEEDS:-3}
+PRED_SEEDS=${PRED_SEEDS:-5}
 CAL_SEEDS=${CAL_SEEDS:-2}
-REF_SEEDS=${REF_SEEDS:-2}
-B_MAX=${B_MAX:-2}
+REF_SEEDS=${REF_SEEDS:-5}
+B_MAX=${B_MAX:-1}
 LARGE_SEEDS=${LARGE_SEEDS:-2}
 CRUSH_SEEDS=${CRUSH_SEEDS:-5}
 SPECIMEN=${SPECIMEN:-oedometer_small.toml}
@@ -55,6 +55,7 @@ export ROOT OUT ROCKCREEP BUILD_DIR SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX L
 
 [ -x "$ROCKCREEP" ] || { echo "validate.sh: no program at $ROCKCREEP (build first)" >&2; exit 2; }
 start=$(date +%s)
+[ $check -eq 1 ] || echo "$start - - running" >> "$OUT/invocations.txt"
 log() { echo "[validate $(date -u +%H:%M:%S)] $*" >&2; }
 
 # Write the sweep and calibration files (from the repository's scenarios; the
@@ -128,12 +129,12 @@ fi
 
 # d. b over 0.54, 1.14, 1.94 MPa: the baseline, then the factors that move
 # lambda_t; then the reference-tolerance row.
-log "factor study: b of the baseline"
-B_FACTORS=baseline factor_cases 0.54e6 1.94e6
+log "factor study: b of the baseline (the seven stresses)"
+B_FACTORS=baseline factor_cases 0.54e6 0.74e6 1.34e6 1.54e6 1.74e6 1.94e6
+log "factor study: b of the factors that move lambda_t (0.54, 1.94 MPa)"
+factor_cases 0.54e6 1.94e6
 log "factor study: reference tolerances at 1.14 MPa"
 factor_cases 1.14e6 --reference
-log "factor study: b of the factors that move lambda_t"
-factor_cases 0.54e6 1.94e6
 
 # e. The baseline on the 120 mm specimen (5-40 mm grading), 1.14 MPa,
 # LARGE_SEEDS seeds (0: skipped): whether the small specimen's lambda_t holds.
@@ -151,7 +152,7 @@ ctest --test-dir "$BUILD_DIR" -R "$($HELPER ctest-regex)" --output-on-failure \
 # 5. The report.
 end=$(date +%s)
 echo "wall_s=$((end - start))" >> "$OUT/environment.txt"
-echo "$start $end $((end - start))" >> "$OUT/invocations.txt"
+sed -i "s/^$start - - running\$/$start $end $((end - start)) complete/" "$OUT/invocations.txt"
 echo "load_at_end=$(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT/environment.txt"
 log "5/5 report"
 $HELPER report

@@ -27,17 +27,17 @@ ROOT = pathlib.Path(os.environ.get("ROOT", pathlib.Path(__file__).resolve().pare
 OUT = pathlib.Path(os.environ.get("OUT", "runs/validation"))
 ROCKCREEP = os.environ.get("ROCKCREEP", str(ROOT / "build" / "rockcreep"))
 SEEDS = int(os.environ.get("SEEDS", "5"))
-PRED_SEEDS = int(os.environ.get("PRED_SEEDS", "3"))
+PRED_SEEDS = int(os.environ.get("PRED_SEEDS", "5"))
 CAL_SEEDS = int(os.environ.get("CAL_SEEDS", "2"))
 CRUSH_SEEDS = int(os.environ.get("CRUSH_SEEDS", "5"))
-REF_SEEDS = int(os.environ.get("REF_SEEDS", "2"))
-B_MAX = int(os.environ.get("B_MAX", "2"))
+REF_SEEDS = int(os.environ.get("REF_SEEDS", "5"))
+B_MAX = int(os.environ.get("B_MAX", "1"))
 LARGE_SEEDS = int(os.environ.get("LARGE_SEEDS", "2"))
 SPECIMEN = os.environ.get("SPECIMEN", "oedometer_small.toml")
 STUDY = OUT / "study"
 
-STRESSES = [0.54e6, 1.14e6, 1.94e6]
 ALL_STRESSES = [0.54e6, 0.74e6, 1.14e6, 1.34e6, 1.54e6, 1.74e6, 1.94e6]
+STRESSES = ALL_STRESSES  # the factor sweep's [vary]; which of them run is chosen per row
 FAST = {"numerics.profile": "fast"}
 # One factor at a time against the baseline (today's defaults, fast profile).
 FACTORS = [
@@ -259,15 +259,14 @@ def list_cases(sweep):
     return cases
 
 
-def b_factors():
-    env = os.environ.get("B_FACTORS", "auto")
-    if env != "auto":
-        return [x for x in env.split(",") if x]
+def b_qualified():
+    """Factors whose lambda_t_paper_t1 at 1.14 MPa differs from the baseline's by a
+    factor 1.5 or 2 standard errors, as (failures at 1.14 MPa, name), cheapest first."""
     groups = factor_groups()
     base = groups.get(("baseline", 1.14e6))
-    chosen = ["baseline"]
+    out = []
     if not base:
-        return chosen
+        return out
     bm, bse = num(base["lambda_t_paper_t1_mean"]), num(base["lambda_t_paper_t1_se"]) or 0
     for name, _, _ in FACTORS[1:]:
         g = groups.get((name, 1.14e6))
@@ -278,10 +277,16 @@ def b_factors():
             continue
         z = (m - bm) / math.hypot(se, bse) if (se or bse) else 0
         if max(m / bm, bm / m) >= 1.5 or abs(z) >= 2:
-            chosen.append((abs(math.log(m / bm)), num(g.get("failures_mean")) or 0, name))
-    # the B_MAX largest changes, run in order of cost (failures at 1.14 MPa)
-    picked = sorted(chosen[1:], reverse=True)[:B_MAX]
-    return ["baseline"] + [n for _, _, n in sorted(picked, key=lambda p: p[1])]
+            out.append((num(g.get("failures_mean")) or 0, name))
+    return sorted(out)
+
+
+def b_factors():
+    env = os.environ.get("B_FACTORS", "auto")
+    if env != "auto":
+        return [x for x in env.split(",") if x]
+    # the B_MAX cheapest of the factors that move lambda_t (cost: failures per run)
+    return ["baseline"] + [n for _, n in b_qualified()[:B_MAX]]
 
 
 def cmd_cases(args):
@@ -432,7 +437,9 @@ def cmd_report():
             parts = line.split()
             if len(parts) >= 3:
                 invocations.append(parts)
-    wall_total = sum(int(p[2]) for p in invocations)
+    wall_total = sum(int(p[2]) for p in invocations if p[2].isdigit())
+    interrupted = sum(len(p) > 3 and p[3] == "interrupted" for p in invocations)
+    unfinished = sum(not p[2].isdigit() for p in invocations)
     runs_wall, runs_count = run_wall_times(OUT)
 
     add("# Validation against the paper")
@@ -449,11 +456,13 @@ def cmd_report():
     add(f"- program: `{info.get('program', 'n/a')}`")
     if invocations:
         add(f"- run time: this invocation {info.get('wall_s', '?')} s; "
-            f"{len(invocations)} invocation(s) of the script, {wall_total} s in all "
+            f"{len(invocations)} invocation(s) of the script ({interrupted} of them stopped and resumed by the "
+            f"next" + (f", {unfinished} with no end recorded" if unfinished else "") + f"), {wall_total} s in all "
             f"({wall_total / 60:.1f} min wall, one run at a time); "
             f"the {runs_count} complete runs it used took {runs_wall:.0f} s ({runs_wall / 60:.1f} min) by their manifests")
     add(f"- specimen of the creep studies: `scenarios/{SPECIMEN}` (60 x 60 mm, 5-10 mm grading), not the issue's "
-        f"120 mm: a 120 mm run costs several times a small one and the budget was about an hour of one core")
+        f"120 mm: a 120 mm run costs several times a small one and the budget was about an hour of one core; "
+        f"the baseline alone was run on the 120 mm specimen with {LARGE_SEEDS} seeds (section 2)")
     add(f"- seeds: {SEEDS} per factor point (the reference-tolerance row: {REF_SEEDS}), {CAL_SEEDS} per calibration "
         f"evaluation, {PRED_SEEDS} per predicted stress, {CRUSH_SEEDS} batches of 30 particles per crushing point; "
         "± is the sample standard deviation over seeds, (n) the number of complete seeds")
@@ -495,13 +504,18 @@ def cmd_report():
         for c in read_csv(OUT / "factors" / "sweep_cases.csv"):
             pass
     bf = [name for name, _, sets in FACTORS if find_fit(fits, sets)]
-    add("## 2. Factor study (1.14 MPa; b over 0.54, 1.14, 1.94 MPa)")
+    add("## 2. Factor study (1.14 MPa; b over 0.54-1.94 MPa)")
     add("")
     add("One factor at a time against the baseline, `rockcreep sweep` of `OUTDIR/study/factors.toml` "
         "(rows x the three stresses x seeds, cases run one at a time with `--case`), collected with `--collect`. "
-        f"Every factor ran at 1.14 MPa; 0.54 and 1.94 MPa (for b) only for: {', '.join(bf) if bf else 'none yet'} "
-        "(the baseline and each factor whose lambda_t_paper_t1 at 1.14 MPa differs from the baseline's by a "
-        "factor 1.5 or more or by 2 standard errors: the rest was cut to fit the budget). "
+        f"Every factor ran at 1.14 MPa; the baseline at all seven stresses of the paper (for b), and 0.54 and "
+        f"1.94 MPa as well for: {', '.join(n for n in bf if n != 'baseline') or 'none'}. "
+        f"The factors whose lambda_t_paper_t1 at 1.14 MPa differs from the baseline's by a factor 1.5 or more or "
+        f"by 2 standard errors are {', '.join(n for _, n in b_qualified()) or 'none'}; of those the "
+        f"{B_MAX} cheapest (fewest failures per run) got a b, the rest was cut to fit the budget"
+        + (f" ({', '.join(n for _, n in b_qualified()[B_MAX:])}: "
+           f"{', '.join(fmt(c) for c, _ in b_qualified()[B_MAX:])} failures per run at 1.14 MPa)" if b_qualified()[B_MAX:] else "")
+        + ". "
         "b is the collected Eq. 15 fit (weighted by the seed standard errors, 95 % interval) of `lambda_t` "
         "(Eq. 14, t1 = first subcritical failure) on the group means. Strains are rigid rearrangement unless "
         "the row says elastic. Closed-crack models exist (`crack.closed`) and are in the table; the specimen "
@@ -542,13 +556,13 @@ def cmd_report():
     # per-stress means of the b rows
     add("lambda_t (Eq. 14) by stress for the rows run at three stresses, mean ± sd (n):")
     add("")
-    add("| factor | 0.54 MPa | 1.14 MPa | 1.94 MPa | a | b | R^2 |")
-    add("| --- | --- | --- | --- | --- | --- | --- |")
+    add("| factor | " + " | ".join(f"{x / 1e6:.2f} MPa" for x in STRESSES) + " | a | b | R^2 |")
+    add("| --- " * (len(STRESSES) + 4) + "|")
     for name, text, sets in FACTORS:
         if name not in bf:
             continue
         f = find_fit(fits, sets)
-        cells = [ms(groups.get((name, s)), "lambda_t") for s in STRESSES]
+        cells = [ms(groups.get((name, s)), "lambda_t") if groups.get((name, s)) and num(groups[(name, s)].get("complete")) else "" for s in STRESSES]
         add(f"| {name} | " + " | ".join(cells) +
             (f" | {float(f['a']):.3g} | {float(f['b']):.2f} | {float(f['r2']):.2f} |" if f else " | | | |"))
     add("")
@@ -565,7 +579,7 @@ def cmd_report():
                 continue
             for st in STRESSES:
                 g = groups.get((name, st))
-                if not g:
+                if not g or not num(g.get("complete")):
                     continue
                 idx = g["group"]
                 ef = [num(c["creep_strain"]) / num(c["lambda_t_paper_t1"]) for c in cases
@@ -637,7 +651,7 @@ def cmd_report():
         tgt = cal["targets"][0]
         add(f"Calibrated `{par['key']}` in [{par['min']:g}, {par['max']:g}] (`rockcreep calibrate`, {CAL_SEEDS} seeds "
             f"per evaluation, `OUTDIR/study/calibration.toml`): fitted {par['fitted']:.4g}"
-            + (f" ± {par['se']:.2g}" if par.get("se") else "") +
+            + (f" ± {par['se']:.2g} (the calibration's standard error over the local slope)" if par.get("se") else "") +
             f"; lambda_t_paper_t1 there {fmt(tgt['achieved'])} ± {fmt(tgt.get('achieved_sd'))} (sd, n = {tgt['count']}; "
             f"se {fmt(tgt['achieved_se'])}), met: {tgt['met']}, converged: {cal.get('converged')} "
             f"({cal.get('stop_reason')}), {len(cal.get('evaluations', []))} evaluations. "
@@ -940,8 +954,25 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                        f"{sum(float(r['m']) for r in size_rows) / len(size_rows):.1f} and {-3 / m_:.1f} here. With "
                        "the plate distance sigma_0 does not follow d^-0.5 (the contact springs, kn fixed per metre, "
                        "shorten small particles relatively more), see the table.")
-    out.append("**Not measured here**: the paper's specimen (550 clusters, porosity 0.33, 200 mm) and the 120 mm "
-               "specimen of the issue (budget); the paper's creep curves (Figs. 10, 15, 21), which are not "
+    lg = read_csv(OUT / "large" / "sweep_groups.csv")
+    if lg and base and num(lg[0].get("lambda_t_paper_t1_mean")):
+        lm = num(lg[0]["lambda_t_paper_t1_mean"])
+        out.append(f"**Specimen size**: on the 120 mm specimen (5-40 mm) the baseline's lambda_t_paper_t1 is {fmt(lm)} "
+                   f"({int(num(lg[0]['lambda_t_paper_t1_count']) or 0)} seeds), {lm / target:.1f} times the paper's "
+                   f"and {lm / num(base['lambda_t_paper_t1_mean']):.2f} times the small specimen's: the excess is "
+                   + ("not an artefact of the small specimen." if lm / target > 2 else "smaller on the larger specimen."))
+    pg = read_csv(OUT / "prediction" / "sweep_groups.csv")
+    if cal and pg:
+        parts = []
+        for g in pg:
+            st = num(g["test.stress_Pa"])
+            m = num(g.get("lambda_t_paper_t1_mean"))
+            if m:
+                parts.append(f"{st / 1e6:.2f} MPa x{m / paper_lambda(st):.2f}")
+        out.append(f"**Calibrated prediction** (`{cal['parameters'][0]['key']}` fitted at 1.14 MPa): ours / Table 2 "
+                   "by stress (lambda_t_paper_t1 means): " + ", ".join(parts) + ".")
+    out.append("**Not measured here**: the paper's specimen (550 clusters, porosity 0.33, 200 mm) and the factor "
+               "study on the 120 mm specimen of the issue (budget); the paper's creep curves (Figs. 10, 15, 21), which are not "
                "digitised, so instantaneous strain, clusters broken and B_r have no paper number to stand beside; "
                "whether the fast profile's extra failures bias any factor differently from the baseline (it is the "
                "same profile in every row but the reference one).")
