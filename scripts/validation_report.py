@@ -507,8 +507,11 @@ def cmd_report():
     add("## 2. Factor study (1.14 MPa; b over 0.54-1.94 MPa)")
     add("")
     add("One factor at a time against the baseline, `rockcreep sweep` of `OUTDIR/study/factors.toml` "
-        "(rows x the three stresses x seeds, cases run one at a time with `--case`), collected with `--collect`. "
-        f"Every factor ran at 1.14 MPa; the baseline at all seven stresses of the paper (for b), and 0.54 and "
+        "(rows x the seven stresses x seeds; only the cases named here run, one at a time with `--case`), "
+        "collected with `--collect`. "
+        f"Every factor ran at 1.14 MPa; the baseline at "
+        + ", ".join(f"{st / 1e6:.2f}" for st in STRESSES if groups.get(("baseline", st)) and num(groups[("baseline", st)].get("complete")))
+        + f" MPa (for b), and 0.54 and "
         f"1.94 MPa as well for: {', '.join(n for n in bf if n != 'baseline') or 'none'}. "
         f"The factors whose lambda_t_paper_t1 at 1.14 MPa differs from the baseline's by a factor 1.5 or more or "
         f"by 2 standard errors are {', '.join(n for _, n in b_qualified()) or 'none'}; of those the "
@@ -543,7 +546,7 @@ def cmd_report():
                 row[f"{k}_{s}"] = g.get(f"{k}_{s}", "") if g else ""
         row["ratio_lambda_t_paper_t1"] = r if r is not None else ""
         row["z"] = z if z is not None else ""
-        for k in ["a", "b", "b_low", "b_high", "r2"]:
+        for k in ["a", "b", "b_low", "b_high", "r_squared"]:
             row[f"fit_{k}"] = f.get(k, "") if f else ""
         factor_rows.append(row)
     a16, b16 = eq16(d_max) if d_max else (None, None)
@@ -554,7 +557,7 @@ def cmd_report():
     add("")
     write_csv(csvdir / "factor_table.csv", factor_rows)
     # per-stress means of the b rows
-    add("lambda_t (Eq. 14) by stress for the rows run at three stresses, mean ± sd (n):")
+    add("lambda_t (Eq. 14) by stress for the rows run at more than one stress, mean ± sd (n), and the Eq. 15 fit:")
     add("")
     add("| factor | " + " | ".join(f"{x / 1e6:.2f} MPa" for x in STRESSES) + " | a | b | R^2 |")
     add("| --- " * (len(STRESSES) + 4) + "|")
@@ -564,7 +567,7 @@ def cmd_report():
         f = find_fit(fits, sets)
         cells = [ms(groups.get((name, s)), "lambda_t") if groups.get((name, s)) and num(groups[(name, s)].get("complete")) else "" for s in STRESSES]
         add(f"| {name} | " + " | ".join(cells) +
-            (f" | {float(f['a']):.3g} | {float(f['b']):.2f} | {float(f['r2']):.2f} |" if f else " | | | |"))
+            (f" | {float(f['a']):.3g} | {float(f['b']):.2f} | {float(f['r_squared']):.2f} |" if f else " | | | |"))
     add("")
     # where the stress dependence goes: creep strain and e-folds of time by stress
     cases = read_csv(OUT / "factors" / "sweep_cases.csv")
@@ -572,8 +575,8 @@ def cmd_report():
         add("What lambda_t = creep strain / ln(t2/t1) is made of, by stress (means over seeds; e-folds = "
             "creep_strain / lambda_t_paper_t1 per seed, i.e. ln(t2/t1) of Eq. 14 as the paper words it):")
         add("")
-        add("| factor | stress (MPa) | instantaneous strain | creep strain | e-folds ln(t2/t1) | failures | clusters broken |")
-        add("| --- | --- | --- | --- | --- | --- | --- |")
+        add("| factor | stress (MPa) | instantaneous strain | creep strain | e-folds ln(t2/t1) | failures | creep strain per failure | clusters broken |")
+        add("| --- | --- | --- | --- | --- | --- | --- | --- |")
         for name, text, sets in FACTORS:
             if name not in bf:
                 continue
@@ -584,8 +587,10 @@ def cmd_report():
                 idx = g["group"]
                 ef = [num(c["creep_strain"]) / num(c["lambda_t_paper_t1"]) for c in cases
                       if c["group"] == idx and c["status"] == "complete" and num(c["lambda_t_paper_t1"])]
+                pf_ = [num(c["creep_strain"]) / num(c["failures"]) for c in cases
+                       if c["group"] == idx and c["status"] == "complete" and num(c["failures"])]
                 add(f"| {name} | {st / 1e6:.2f} | {ms(g, 'instantaneous_strain')} | {ms(g, 'creep_strain')} | "
-                    f"{msl(ef)} | {ms(g, 'failures')} | {ms(g, 'clusters_broken')} |")
+                    f"{msl(ef)} | {ms(g, 'failures')} | {msl(pf_)} | {ms(g, 'clusters_broken')} |")
         add("")
     # the instantaneous/creep ratio with elastic strain
     ge = groups.get(("elastic", 1.14e6))
@@ -692,7 +697,7 @@ def cmd_report():
                 f = pf[0]
                 add(f"Eq. 15 fit of the prediction (lambda_t, Eq. 14, seed means weighted): a = {float(f['a']):.3g} "
                     f"({float(f['a_low']):.3g} to {float(f['a_high']):.3g}), b = {float(f['b']):.2f} "
-                    f"({float(f['b_low']):.2f} to {float(f['b_high']):.2f}), R^2 = {float(f['r2']):.2f}; "
+                    f"({float(f['b_low']):.2f} to {float(f['b_high']):.2f}), R^2 = {float(f['r_squared']):.2f}; "
                     f"the paper: a = {paper_fit()['a']:.3g}, b = {b_paper:.2f}, R^2 = {paper_fit()['r2']:.2f}.")
                 add("")
     else:
@@ -889,16 +894,46 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
         out.append(f"**b is flat**: baseline b = {float(b_base['b']):.2f} ({float(b_base['b_low']):.2f} to "
                    f"{float(b_base['b_high']):.2f}) against the paper's {b_paper:.2f} (scale 1)"
                    + (f" and Eq. 16's {eq16(d_max)[1]:.2f} at our d_max" if d_max else "") + ". "
-                   "Other rows with a b: " + ", ".join(
-                       f"{n} {float(find_fit(fits, s)['b']):.2f}" for n, _, s in FACTORS[1:] if find_fit(fits, s)) + ".")
+                   + ("Other rows with a b: " + ", ".join(
+                       f"{n} {float(find_fit(fits, s)['b']):.2f} ({float(find_fit(fits, s)['b_low']):.2f} to "
+                       f"{float(find_fit(fits, s)['b_high']):.2f})" for n, _, s in FACTORS[1:] if find_fit(fits, s)) + "."
+                      if any(find_fit(fits, s) for _, _, s in FACTORS[1:]) else ""))
+        cases = read_csv(OUT / "factors" / "sweep_cases.csv")
+
+        def per_seed(name, st, f):
+            g = groups.get((name, st))
+            if not g:
+                return None
+            v = [f(c) for c in cases if c["group"] == g["group"] and c["status"] == "complete"]
+            v = [x for x in v if x is not None]
+            return sum(v) / len(v) if v else None
+        lo, hi = STRESSES[0], STRESSES[-1]
+        cs = {st: num(groups[("baseline", st)]["creep_strain_mean"]) for st in (lo, hi) if groups.get(("baseline", st))}
+        fl = {st: num(groups[("baseline", st)]["failures_mean"]) for st in (lo, hi) if groups.get(("baseline", st))}
+        ef = {st: per_seed("baseline", st, lambda c: num(c["creep_strain"]) / num(c["lambda_t_paper_t1"])
+                           if num(c["lambda_t_paper_t1"]) else None) for st in (lo, hi)}
+        spf = {st: per_seed("baseline", st, lambda c: num(c["creep_strain"]) / num(c["failures"])
+                            if num(c["failures"]) else None) for st in (lo, hi)}
+        if len(cs) == 2 and all(ef.values()) and all(spf.values()):
+            out.append(f"\x00From {lo / 1e6:.2f} to {hi / 1e6:.2f} MPa (baseline) the failures grow "
+                       f"{fl[hi] / fl[lo]:.0f}-fold ({fmt(fl[lo])} to {fmt(fl[hi])}) but the creep strain only "
+                       f"{cs[hi] / cs[lo]:.1f}-fold, because the strain per failure falls from {fmt(spf[lo])} to "
+                       f"{fmt(spf[hi])}, and the e-folds ln(t2/t1) grow from {ef[lo]:.1f} to {ef[hi]:.1f}, which "
+                       "divides lambda_t further. So in this 60 mm specimen each of the few failures at low stress "
+                       "moves the platen by a large step, within fewer e-folds of time: that keeps lambda_t high at "
+                       "low stress and b low. Why a failure moves the platen more at low stress (fewer load-bearing "
+                       "chains to take over, a looser packing) and whether a larger specimen steepens b are not "
+                       "measured here.")
         if cal:
             pf = read_csv(OUT / "prediction" / "sweep_fits.csv")
             if pf:
+                lo_, hi_ = float(pf[0]['b_low']), float(pf[0]['b_high'])
                 out.append(f"With the calibrated `{cal['parameters'][0]['key']}` the prediction's b is "
-                           f"{float(pf[0]['b']):.2f} ({float(pf[0]['b_low']):.2f} to {float(pf[0]['b_high']):.2f}): "
-                           "calibrating the level at one stress "
-                           + ("does not give the paper's stress dependence." if float(pf[0]['b_high']) < b_paper or float(pf[0]['b_low']) > b_paper
-                              else "gives a b whose interval holds the paper's."))
+                           f"{float(pf[0]['b']):.2f} ({lo_:.2f} to {hi_:.2f}, R^2 {float(pf[0]['r_squared']):.2f}): "
+                           + ("calibrating the level at one stress does not give the paper's stress dependence."
+                              if hi_ < b_paper or lo_ > b_paper else
+                              ("the interval holds both 0 and the paper's b: these seeds cannot tell."
+                               if lo_ < 0 < hi_ else "its interval holds the paper's b.")))
     ge = groups.get(("elastic", 1.14e6))
     if ge and base:
         ie, ce = num(ge.get("instantaneous_strain_mean")), num(ge.get("creep_strain_mean"))
