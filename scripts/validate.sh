@@ -25,8 +25,8 @@
 #                  of the factors whose lambda_t at 1.14 MPa differs from the
 #                  baseline's by a factor of 1.5 or by 2 se, the B_MAX
 #                  (default 1) cheapest; the baseline runs all seven stresses)
-#   LARGE_SEEDS    seeds of the baseline on the 120 mm specimen (default 2;
-#                  about 5 minutes each; 0 skips it)
+#   LARGE_SEEDS    seeds of the baseline on the 120 mm specimen (default 5;
+#                  about 2-3 minutes each; 0 skips it)
 #   SPECIMEN       scenario of the factor study (default oedometer_small.toml)
 set -euo pipefail
 
@@ -46,7 +46,7 @@ PRED_SEEDS=${PRED_SEEDS:-5}
 CAL_SEEDS=${CAL_SEEDS:-2}
 REF_SEEDS=${REF_SEEDS:-5}
 B_MAX=${B_MAX:-1}
-LARGE_SEEDS=${LARGE_SEEDS:-2}
+LARGE_SEEDS=${LARGE_SEEDS:-5}
 CRUSH_SEEDS=${CRUSH_SEEDS:-5}
 SPECIMEN=${SPECIMEN:-oedometer_small.toml}
 PY=/usr/bin/python3

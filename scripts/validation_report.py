@@ -32,7 +32,7 @@ CAL_SEEDS = int(os.environ.get("CAL_SEEDS", "2"))
 CRUSH_SEEDS = int(os.environ.get("CRUSH_SEEDS", "5"))
 REF_SEEDS = int(os.environ.get("REF_SEEDS", "5"))
 B_MAX = int(os.environ.get("B_MAX", "1"))
-LARGE_SEEDS = int(os.environ.get("LARGE_SEEDS", "2"))
+LARGE_SEEDS = int(os.environ.get("LARGE_SEEDS", "5"))
 SPECIMEN = os.environ.get("SPECIMEN", "oedometer_small.toml")
 STUDY = OUT / "study"
 
