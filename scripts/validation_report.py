@@ -999,13 +999,28 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
     pg = read_csv(OUT / "prediction" / "sweep_groups.csv")
     if cal and pg:
         parts = []
+        sparse = []
         for g in pg:
             st = num(g["test.stress_Pa"])
             m = num(g.get("lambda_t_paper_t1_mean"))
+            n_def, n_all = int(num(g.get("lambda_t_paper_t1_count")) or 0), int(num(g.get("complete")) or 0)
             if m:
-                parts.append(f"{st / 1e6:.2f} MPa x{m / paper_lambda(st):.2f}")
+                parts.append(f"{st / 1e6:.2f} MPa x{m / paper_lambda(st):.2f} ({n_def} of {n_all} seeds with a lambda_t)")
+            if (num(g.get("failures_mean")) or 0) < 5:
+                sparse.append(f"{st / 1e6:.2f} MPa ({fmt(num(g.get('failures_mean')))} failures per run)")
         out.append(f"**Calibrated prediction** (`{cal['parameters'][0]['key']}` fitted at 1.14 MPa): ours / Table 2 "
-                   "by stress (lambda_t_paper_t1 means): " + ", ".join(parts) + ".")
+                   "by stress (lambda_t_paper_t1 means): " + ", ".join(parts) + ". From 1.14 to 1.94 MPa the "
+                   "prediction is within a factor 1.6 of the paper's line where the seed means are defined"
+                   if all(0.6 < num(g['lambda_t_paper_t1_mean']) / paper_lambda(num(g['test.stress_Pa'])) < 1.6
+                          for g in pg if num(g['test.stress_Pa']) >= 1.14e6 and num(g.get('lambda_t_paper_t1_mean')))
+                   else f"**Calibrated prediction** (`{cal['parameters'][0]['key']}` fitted at 1.14 MPa): ours / Table 2 "
+                   "by stress (lambda_t_paper_t1 means): " + ", ".join(parts))
+        if sparse:
+            out[-1] += ("; below that the runs have almost no failures (" + ", ".join(sparse) +
+                        "), so lambda_t is undefined for most seeds or set by one event, and the low-stress "
+                        "prediction is not tested by these runs.")
+        else:
+            out[-1] += "."
     out.append("**Not measured here**: the paper's specimen (550 clusters, porosity 0.33, 200 mm) and the factor "
                "study on the 120 mm specimen of the issue (budget); the paper's creep curves (Figs. 10, 15, 21), which are not "
                "digitised, so instantaneous strain, clusters broken and B_r have no paper number to stand beside; "
