@@ -124,6 +124,11 @@ if(ROCKCREEP_BUILD_TESTS)
   add_test(NAME slurm_array COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm_array_test.sh
            $<TARGET_FILE:rockcreep> ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(slurm_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  # The validation script's dry run (writes and lists its study files, runs nothing; about 2 s).
+  add_test(NAME validate_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/validate.sh --check
+           ${CMAKE_CURRENT_BINARY_DIR}/validate_check)
+  set_tests_properties(validate_check PROPERTIES ENVIRONMENT
+                       "ROCKCREEP=$<TARGET_FILE:rockcreep>;BUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}")
 endif()
 
 if(ROCKCREEP_BUILD_BENCH)
