@@ -492,11 +492,13 @@ def cmd_report():
     groups = factor_groups()
     base = groups.get(("baseline", 1.14e6))
     fits = fits_by_series(OUT / "factors")
-    shutil.copy(OUT / "factors" / "sweep_groups.csv", csvdir / "factor_groups.csv") if (OUT / "factors" / "sweep_groups.csv").exists() else None
+    # the cases and groups that ran (the sweep file lists every row x stress)
+    fg = [g for g in read_csv(OUT / "factors" / "sweep_groups.csv") if num(g.get("complete"))]
+    write_csv(csvdir / "factor_groups.csv", fg)
+    fc = [c for c in read_csv(OUT / "factors" / "sweep_cases.csv") if c.get("status") == "complete"]
+    write_csv(csvdir / "factor_cases.csv", fc)
     if (OUT / "factors" / "sweep_fits.csv").exists():
         shutil.copy(OUT / "factors" / "sweep_fits.csv", csvdir / "factor_fits.csv")
-    if (OUT / "factors" / "sweep_cases.csv").exists():
-        shutil.copy(OUT / "factors" / "sweep_cases.csv", csvdir / "factor_cases.csv")
     d_max = None
     for f in fits.values():
         d_max = num(f.get("d_max_m")) or d_max
