@@ -27,6 +27,8 @@
 #                  (default 1) cheapest; the baseline runs all seven stresses)
 #   LARGE_SEEDS    seeds of the baseline on the 120 mm specimen (default 5;
 #                  about 2-3 minutes each; 0 skips it)
+#   LARGE_B_SEEDS  seeds per stress of the 120 mm baseline at 0.54, 1.14 and
+#                  1.94 MPa, for its b (default 3; the costliest stage)
 #   SPECIMEN       scenario of the factor study (default oedometer_small.toml)
 set -euo pipefail
 
@@ -47,11 +49,12 @@ CAL_SEEDS=${CAL_SEEDS:-2}
 REF_SEEDS=${REF_SEEDS:-5}
 B_MAX=${B_MAX:-1}
 LARGE_SEEDS=${LARGE_SEEDS:-5}
+LARGE_B_SEEDS=${LARGE_B_SEEDS:-3}
 CRUSH_SEEDS=${CRUSH_SEEDS:-5}
 SPECIMEN=${SPECIMEN:-oedometer_small.toml}
 PY=/usr/bin/python3
 HELPER="$PY $ROOT/scripts/validation_report.py"
-export ROOT OUT ROCKCREEP BUILD_DIR SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX LARGE_SEEDS CRUSH_SEEDS SPECIMEN
+export ROOT OUT ROCKCREEP BUILD_DIR SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX LARGE_SEEDS LARGE_B_SEEDS CRUSH_SEEDS SPECIMEN
 
 [ -x "$ROCKCREEP" ] || { echo "validate.sh: no program at $ROCKCREEP (build first)" >&2; exit 2; }
 start=$(date +%s)
@@ -148,6 +151,14 @@ fi
 log "closed-form checks"
 ctest --test-dir "$BUILD_DIR" -R "$($HELPER ctest-regex)" --output-on-failure \
   > "$OUT/ctest.log" 2>&1 || true
+
+# g. b of the baseline on the 120 mm specimen (0.54, 1.14, 1.94 MPa,
+# LARGE_B_SEEDS seeds; 0: skipped): the costliest stage, last.
+if [ "$LARGE_B_SEEDS" -gt 0 ]; then
+  log "120 mm specimen, b of the baseline"
+  "$ROCKCREEP" sweep "$OUT/study/large_b.toml" --out "$OUT/large_b" --jobs 1 --quiet || true
+  "$ROCKCREEP" sweep "$OUT/study/large_b.toml" --out "$OUT/large_b" --collect > "$OUT/large_b_collect.log" 2>&1 || true
+fi
 
 # 5. The report.
 end=$(date +%s)

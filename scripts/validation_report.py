@@ -33,6 +33,7 @@ CRUSH_SEEDS = int(os.environ.get("CRUSH_SEEDS", "5"))
 REF_SEEDS = int(os.environ.get("REF_SEEDS", "5"))
 B_MAX = int(os.environ.get("B_MAX", "1"))
 LARGE_SEEDS = int(os.environ.get("LARGE_SEEDS", "5"))
+LARGE_B_SEEDS = int(os.environ.get("LARGE_B_SEEDS", "3"))
 SPECIMEN = os.environ.get("SPECIMEN", "oedometer_small.toml")
 STUDY = OUT / "study"
 
@@ -187,6 +188,11 @@ def stage_base():
         "oedometer_creep.toml", max(LARGE_SEEDS, 1),
         {**QUIET_OEDO, **FAST, "sample.width_m": 0.12, "sample.height_m": 0.12, "test.stress_Pa": 1.14e6},
         comment="the baseline on the issue's 120 mm specimen (5-40 mm grading) at 1.14 MPa"))
+    write(STUDY / "large_b.toml", sweep_text(
+        "oedometer_creep.toml", max(LARGE_B_SEEDS, 1),
+        {**QUIET_OEDO, **FAST, "sample.width_m": 0.12, "sample.height_m": 0.12},
+        vary={"test.stress_Pa": [0.54e6, 1.14e6, 1.94e6]},
+        comment="b of the baseline on the 120 mm specimen (5-40 mm grading)"))
     write(STUDY / "crush_grid.toml", sweep_text(
         "single_particle_crush.toml", CRUSH_SEEDS, QUIET_CRUSH, vary={"crack.A": CRUSH_A, "crack.s": CRUSH_S},
         comment="crushing: sigma_0 and m over A and s (Figs. 6-7)"))
@@ -623,9 +629,32 @@ def cmd_report():
             add(f"| {label} | {ms(gg, 'lambda_t_paper_t1')} | {ms(gg, 'lambda_t_fitted_window')} | "
                 f"{ms(gg, 'instantaneous_strain')} | {ms(gg, 'creep_strain')} | {ms(gg, 'clusters_broken')} | "
                 f"{ms(gg, 'hardin_Br')} | {ms(gg, 'failures')} |")
-        a40, b40 = eq16(0.04)
         add(f"| paper, Table 2 scale 1 (200 mm, 5-40 mm) | {fmt(target)} | | | | | | |")
         add("")
+    lbg = read_csv(OUT / "large_b" / "sweep_groups.csv")
+    if lbg:
+        shutil.copy(OUT / "large_b" / "sweep_groups.csv", csvdir / "large_b_groups.csv")
+        lbf = read_csv(OUT / "large_b" / "sweep_fits.csv")
+        if lbf:
+            shutil.copy(OUT / "large_b" / "sweep_fits.csv", csvdir / "large_b_fits.csv")
+        lbc = read_csv(OUT / "large_b" / "sweep_cases.csv")
+        done = sum(c.get("status") == "complete" for c in lbc)
+        add(f"b of the baseline on the 120 mm specimen (`OUTDIR/study/large_b.toml`, {LARGE_B_SEEDS} seeds per "
+            f"stress, {done} of {len(lbc)} runs complete" + (", **partial**" if done < len(lbc) else "") + "):")
+        add("")
+        add("| stress (MPa) | lambda_t (Eq. 14) | lambda_t_paper_t1 | creep strain | failures |")
+        add("| --- | --- | --- | --- | --- |")
+        for g in lbg:
+            add(f"| {num(g['test.stress_Pa']) / 1e6:.2f} | {ms(g, 'lambda_t')} | {ms(g, 'lambda_t_paper_t1')} | "
+                f"{ms(g, 'creep_strain')} | {ms(g, 'failures')} |")
+        add("")
+        if lbf:
+            f = lbf[0]
+            add(f"Eq. 15 fit (120 mm): a = {float(f['a']):.3g} ({float(f['a_low']):.3g} to {float(f['a_high']):.3g}), "
+                f"b = {float(f['b']):.2f} ({float(f['b_low']):.2f} to {float(f['b_high']):.2f}), "
+                f"R^2 = {float(f['r_squared']):.2f}; the paper's scale 1: b = {b_paper:.2f}; Eq. 16 at d_max 40 mm: "
+                f"b = {eq16(0.04)[1]:.2f}.")
+            add("")
 
     # ---- 3 calibration
     add("## 3. Calibration at 1.14 MPa and prediction of the other stresses")
@@ -1023,6 +1052,12 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                         "prediction is not tested by these runs.")
         else:
             out[-1] += "."
+    lbf = read_csv(OUT / "large_b" / "sweep_fits.csv")
+    if lbf:
+        f = lbf[0]
+        out.append(f"**b on the 120 mm specimen**: {float(f['b']):.2f} ({float(f['b_low']):.2f} to "
+                   f"{float(f['b_high']):.2f}), against the paper's {b_paper:.2f}"
+                   + (": flat there too." if float(f['b_high']) < b_paper else "."))
     out.append("**Not measured here**: the paper's specimen (550 clusters, porosity 0.33, 200 mm) and the factor "
                "study on the 120 mm specimen of the issue (budget); the paper's creep curves (Figs. 10, 15, 21), which are not "
                "digitised, so instantaneous strain, clusters broken and B_r have no paper number to stand beside; "
