@@ -466,9 +466,15 @@ def cmd_report():
             f"next" + (f", {unfinished} with no end recorded" if unfinished else "") + f"), {wall_total} s in all "
             f"({wall_total / 60:.1f} min wall, one run at a time); "
             f"the {runs_count} complete runs it used took {runs_wall:.0f} s ({runs_wall / 60:.1f} min) by their manifests")
-    add(f"- specimen of the creep studies: `scenarios/{SPECIMEN}` (60 x 60 mm, 5-10 mm grading), not the issue's "
-        f"120 mm: a 120 mm run costs several times a small one and the budget was about an hour of one core; "
-        f"the baseline alone was run on the 120 mm specimen with {LARGE_SEEDS} seeds (section 2)")
+    lg0 = read_csv(OUT / "large" / "sweep_groups.csv")
+    fb0 = factor_groups().get(("baseline", 1.14e6))
+    cost = (num(lg0[0].get("wall_time_s_mean")) / num(fb0.get("wall_time_s_mean"))
+            if lg0 and fb0 and num(lg0[0].get("wall_time_s_mean")) and num(fb0.get("wall_time_s_mean")) else None)
+    add(f"- specimen of the factor study: `scenarios/{SPECIMEN}` (60 x 60 mm, 5-10 mm grading), not the issue's "
+        f"120 mm, to fit the budget of about an hour of one core"
+        + (f" (a 120 mm run at 1.14 MPa took {cost:.1f} times a small one here)" if cost else "")
+        + f"; the baseline was also run on the 120 mm specimen ({LARGE_SEEDS} seeds at 1.14 MPa, "
+        f"{LARGE_B_SEEDS} per stress for its b; section 2)")
     add(f"- seeds: {SEEDS} per factor point (the reference-tolerance row: {REF_SEEDS}), {CAL_SEEDS} per calibration "
         f"evaluation, {PRED_SEEDS} per predicted stress, {CRUSH_SEEDS} batches of 30 particles per crushing point; "
         "± is the sample standard deviation over seeds, (n) the number of complete seeds")
