@@ -959,8 +959,8 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                        "divides lambda_t further. So in this 60 mm specimen each of the few failures at low stress "
                        "moves the platen by a large step, within fewer e-folds of time: that keeps lambda_t high at "
                        "low stress and b low. Why a failure moves the platen more at low stress (fewer load-bearing "
-                       "chains to take over, a looser packing) and whether a larger specimen steepens b are not "
-                       "measured here.")
+                       "chains to take over, a looser packing) is not measured here; the 120 mm specimen's b is "
+                       "below (3 stresses, 3 seeds).")
         if cal:
             pf = read_csv(OUT / "prediction" / "sweep_fits.csv")
             if pf:
@@ -1063,7 +1063,9 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
         f = lbf[0]
         out.append(f"**b on the 120 mm specimen**: {float(f['b']):.2f} ({float(f['b_low']):.2f} to "
                    f"{float(f['b_high']):.2f}), against the paper's {b_paper:.2f}"
-                   + (": flat there too." if float(f['b_high']) < b_paper else "."))
+                   + (": flat there too." if float(f['b_high']) < b_paper else
+                      ": a little steeper than the small specimen's, but with 3 stresses and 3 seeds the interval "
+                      "holds both the paper's b and a flat law."))
     out.append("**Not measured here**: the paper's specimen (550 clusters, porosity 0.33, 200 mm) and the factor "
                "study on the 120 mm specimen of the issue (budget); the paper's creep curves (Figs. 10, 15, 21), which are not "
                "digitised, so instantaneous strain, clusters broken and B_r have no paper number to stand beside; "
