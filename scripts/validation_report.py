@@ -413,6 +413,13 @@ def find_fit(fits, sets):
     return None
 
 
+def fit_text(f):
+    """An Eq. 15 fit row of sweep_fits.csv as text: a and b with their 95 % intervals, R^2."""
+    return (f"a = {float(f['a']):.3g} ({float(f['a_low']):.3g} to {float(f['a_high']):.3g}), "
+            f"b = {float(f['b']):.2f} ({float(f['b_low']):.2f} to {float(f['b_high']):.2f}), "
+            f"R^2 = {float(f['r_squared']):.2f}")
+
+
 def ratio_z(g, base, key="lambda_t_paper_t1"):
     if not g or not base:
         return None, None
@@ -656,9 +663,7 @@ def cmd_report():
         add("")
         if lbf:
             f = lbf[0]
-            add(f"Eq. 15 fit (120 mm): a = {float(f['a']):.3g} ({float(f['a_low']):.3g} to {float(f['a_high']):.3g}), "
-                f"b = {float(f['b']):.2f} ({float(f['b_low']):.2f} to {float(f['b_high']):.2f}), "
-                f"R^2 = {float(f['r_squared']):.2f}; the paper's scale 1: b = {b_paper:.2f}; Eq. 16 at d_max 40 mm: "
+            add(f"Eq. 15 fit (120 mm): {fit_text(f)}; the paper's scale 1: b = {b_paper:.2f}; Eq. 16 at d_max 40 mm: "
                 f"b = {eq16(0.04)[1]:.2f}.")
             add("")
 
@@ -732,9 +737,7 @@ def cmd_report():
             add("")
             if pf:
                 f = pf[0]
-                add(f"Eq. 15 fit of the prediction (lambda_t, Eq. 14, seed means weighted): a = {float(f['a']):.3g} "
-                    f"({float(f['a_low']):.3g} to {float(f['a_high']):.3g}), b = {float(f['b']):.2f} "
-                    f"({float(f['b_low']):.2f} to {float(f['b_high']):.2f}), R^2 = {float(f['r_squared']):.2f}; "
+                add(f"Eq. 15 fit of the prediction (lambda_t, Eq. 14, seed means weighted): {fit_text(f)}; "
                     f"the paper: a = {paper_fit()['a']:.3g}, b = {b_paper:.2f}, R^2 = {paper_fit()['r2']:.2f}.")
                 add("")
     else:
