@@ -161,7 +161,7 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
     if (servo) moved.boundary_y_m[platen.boundary] = 0.0;
     ++report.iterations;
   }
-  world.stopAll();
+  world.finishPlacing();
   report.moved_fragments = int(std::count(ever_moved.begin(), ever_moved.end(), 1));
   return report;
 }

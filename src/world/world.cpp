@@ -47,6 +47,22 @@ struct PrismaticImpulse {
   friend type memberOf(PrismaticImpulse);
 };
 template struct MemberAccess<PrismaticImpulse, &b2PrismaticJoint::m_impulse>;
+// A body's pose without its fixtures' broadphase update (SetTransform does both).
+struct BodyTransform {
+  using type = b2Transform b2Body::*;
+  friend type memberOf(BodyTransform);
+};
+template struct MemberAccess<BodyTransform, &b2Body::m_xf>;
+struct BodySweep {
+  using type = b2Sweep b2Body::*;
+  friend type memberOf(BodySweep);
+};
+template struct MemberAccess<BodySweep, &b2Body::m_sweep>;
+
+// A placed body's fixtures need their broadphase proxies moved only once it has
+// moved by a share of Box2D's AABB margin: before that, every pair it can touch
+// is a contact already.
+constexpr double kSyncShareOfMargin = 0.1;
 
 b2PrismaticJoint *slideOf(b2Body *body) {
   for (b2JointEdge *edge = body->GetJointList(); edge; edge = edge->next)
@@ -401,16 +417,49 @@ void World::placeBoundary(int boundary, double y_m) {
 }
 
 void World::setPrecisePose(b2Body *body, double x, double y, double angle) {
-  PrecisePose &pose = precise_[body];
-  pose = {x, y, angle, b2Vec2(float(x), float(y)), float(angle)};
-  body->SetTransform(pose.rounded, pose.rounded_angle);
+  auto [it, added] = precise_.try_emplace(body);
+  PrecisePose &pose = it->second;
+  if (added) {
+    pose.synced = body->GetPosition();
+    pose.synced_angle = body->GetAngle();
+    for (const b2Fixture *f = body->GetFixtureList(); f; f = f->GetNext()) {
+      b2AABB box;
+      f->GetShape()->ComputeAABB(&box, b2Transform(b2Vec2_zero, b2Rot(0.0f)), 0);
+      for (const b2Vec2 &corner : {box.lowerBound, box.upperBound})
+        pose.reach = std::max(pose.reach, double(corner.Length()));
+    }
+  }
+  pose.x = x;
+  pose.y = y;
+  pose.angle = angle;
+  pose.rounded = b2Vec2(float(x), float(y));
+  pose.rounded_angle = float(angle);
+  const double moved = double((pose.rounded - pose.synced).Length()) +
+                       std::abs(double(pose.rounded_angle - pose.synced_angle)) * pose.reach;
+  if (moved > kSyncShareOfMargin * b2_aabbExtension) {
+    body->SetTransform(pose.rounded, pose.rounded_angle);
+    pose.synced = pose.rounded;
+    pose.synced_angle = pose.rounded_angle;
+    return;
+  }
+  const b2Transform xf(pose.rounded, b2Rot(pose.rounded_angle));
+  body->*memberOf(BodyTransform{}) = xf;
+  b2Sweep &sweep = body->*memberOf(BodySweep{});
+  sweep.c = sweep.c0 = b2Mul(xf, sweep.localCenter);
+  sweep.a = sweep.a0 = pose.rounded_angle;
 }
 
-void World::stopAll() {
+void World::finishPlacing() {
   for (b2Body *body = world_->GetBodyList(); body; body = body->GetNext()) {
     body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
     body->SetAngularVelocity(0.0f);
   }
+  for (auto &[body, pose] : precise_)
+    if (pose.synced != pose.rounded || pose.synced_angle != pose.rounded_angle) {
+      const_cast<b2Body *>(body)->SetTransform(pose.rounded, pose.rounded_angle);
+      pose.synced = pose.rounded;
+      pose.synced_angle = pose.rounded_angle;
+    }
 }
 
 double World::fragmentBoundingRadius_m(int fragment) const {
@@ -460,7 +509,8 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
       ++loads.boundary_points[ref.boundary];
     }
   };
-  // The pose placeFragment set, while Box2D's float pose is still its rounding.
+  // The pose placeFragment set, while Box2D's float pose is still its rounding;
+  // one per body, by fragment and boundary id.
   auto transform = [&](const b2Body *body) {
     box2d_reading::PreciseTransform xf;
     const auto it = precise_.find(body);
@@ -477,15 +527,23 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
     }
     return xf;
   };
+  std::vector<box2d_reading::PreciseTransform> fragment_xf(fragment_count),
+      boundary_xf(boundary_count);
+  for (std::size_t i = 0; i < fragment_count; ++i)
+    if (fragments_[i].alive) fragment_xf[i] = transform(fragments_[i].body);
+  for (std::size_t i = 0; i < boundary_count; ++i) boundary_xf[i] = transform(boundaries_[i]);
+  auto transformOf = [&](const BodyRef &ref) -> const box2d_reading::PreciseTransform & {
+    return ref.fragment >= 0 ? fragment_xf[ref.fragment] : boundary_xf[ref.boundary];
+  };
   contacts_.clear();
   for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext()) {
     if (!contact->IsTouching() || !contact->IsEnabled()) continue;
     b2Manifold *manifold = contact->GetManifold();
     const b2Fixture *fixture_a = contact->GetFixtureA(), *fixture_b = contact->GetFixtureB();
-    const box2d_reading::PreciseManifold precise = box2d_reading::preciseManifold(
-        *manifold, transform(fixture_a->GetBody()), fixture_a->GetShape()->m_radius,
-        transform(fixture_b->GetBody()), fixture_b->GetShape()->m_radius);
     const BodyRef a = bodyRef(contact->GetFixtureA()), b = bodyRef(contact->GetFixtureB());
+    const box2d_reading::PreciseManifold precise =
+        box2d_reading::preciseManifold(*manifold, transformOf(a), fixture_a->GetShape()->m_radius,
+                                       transformOf(b), fixture_b->GetShape()->m_radius);
     for (int i = 0; i < manifold->pointCount; ++i) {
       b2ManifoldPoint &mp = manifold->points[i];
       ContactPoint point;

@@ -200,9 +200,9 @@ public:
   /// Largest distance from the centre of mass to the fragment's surface, m:
   /// the lever arm of its contact forces.
   double fragmentBoundingRadius_m(int fragment) const;
-  /// Sets every body's velocity to zero (after the quasi-static solver, so
-  /// that a Box2D step starts from rest).
-  void stopAll();
+  /// After the quasi-static solver: every body at rest (so that a Box2D step
+  /// starts from rest) and Box2D's broadphase brought up to the placed poses.
+  void finishPlacing();
   /// Holds the marked fragments and boundaries in place (static bodies: they
   /// leave Box2D's island and cost nothing per step) and releases the others.
   /// Warm-start impulses of the contacts that Box2D recreates are kept, so a
@@ -283,6 +283,11 @@ private:
     double x = 0.0, y = 0.0, angle = 0.0;
     b2Vec2 rounded{0.0f, 0.0f};
     float rounded_angle = 0.0f;
+    /// Where Box2D's broadphase last saw the body, and how far its fixtures
+    /// reach from the origin (Box2D units).
+    b2Vec2 synced{0.0f, 0.0f};
+    float synced_angle = 0.0f;
+    double reach = 0.0;
   };
   std::unordered_map<const b2Body *, PrecisePose> precise_;
   void setPrecisePose(b2Body *body, double x, double y, double angle);
