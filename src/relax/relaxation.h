@@ -18,6 +18,10 @@
 // The fast profile is the paper's criterion alone (the strain increment),
 // tested twice as often: about 4 times fewer steps than the default, the same
 // creep strain and lambda_t, but more failures in the ensemble (README).
+// The quasi_static profile replaces Box2D's rigid contacts after loading by
+// soft ones brought to a true static equilibrium (quasi_static.h): Box2D
+// rests polygon contacts 15 um apart, so its settles push every split's
+// pieces apart, which soft contacts do not (README "Soft contacts").
 #pragma once
 
 #include "contact/world_contacts.h"
