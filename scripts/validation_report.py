@@ -51,6 +51,8 @@ FACTORS = [
     ("closed_shear", "`crack.closed=shear`", {**FAST, "crack.closed": "shear"}),
     ("closed_shear_friction", "`crack.closed=shear_friction`", {**FAST, "crack.closed": "shear_friction"}),
     ("reference", "`numerics.profile=reference` (tolerances / 10, averaged force, motion 1e-3)", {"numerics.profile": "reference"}),
+    ("quasi_static", "`numerics.profile=quasi_static`, `contact.bond_load=soft` (soft contacts in static equilibrium, README \"Soft contacts\")",
+     {"numerics.profile": "quasi_static", "contact.bond_load": "soft"}),
 ]
 # Candidate parameters for the lambda_t calibration, probed at one corner each
 # (the baseline is the other): (key, corner, lower bound, upper bound).
@@ -62,7 +64,7 @@ CANDIDATES = [
 CTEST_SUITES = ["StressIntensity", "Mts", "Charles", "CreepClock", "CrackLength", "MinEnergy",
                 "MinEnergyDisplacement", "BondNetwork", "BondLoads", "Relaxation", "Split", "Cluster",
                 "FitLine", "FitWeibull", "MeanRankSurvival", "FitSizeEffect", "StressLaw", "SizeLaw",
-                "PowerLawFit", "LogTimeSlope", "Oedometer.StrainIsRigidPlusElastic"]
+                "PowerLawFit", "LogTimeSlope", "Oedometer.StrainIsRigidPlusElastic", "QuasiStatic"]
 CRUSH_A = [0.1, 0.3, 0.5, 0.7]
 CRUSH_S = [0.05, 0.1, 0.2]
 
