@@ -18,7 +18,6 @@ constexpr double kMixDecay = 0.99;
 constexpr double kStartStep = 0.25;
 constexpr double kMaxStep = 1.0;
 constexpr double kMinStep = 0.005;
-constexpr double kRattlerLoadRatio = 2.0; ///< carried / weight below which a body rattles
 
 } // namespace
 
@@ -58,6 +57,7 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
   // this mass gives each a natural frequency of at most 1 per unit time.
   const double point_stiffness = 2.0 * (def.law.normal_N_per_m + def.law.shear_N_per_m);
   auto numericalMass = [&](int points) { return point_stiffness * std::max(points, 1); };
+  std::vector<double> body_mass(fragment_count, 0.0), body_inertia(fragment_count, 0.0);
   auto force = [&](int id) -> Vec2 { return loads.fragment_N[id] + mass[id] * gravity; };
   auto platenForce = [&] {
     return servo ? loads.boundary_y_N[platen.boundary] - platen.applied_force_N : 0.0;
@@ -113,8 +113,8 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
     // (in mass-weighted norms: the bodies have different masses).
     double velocity_norm2 = 0.0, force_norm2 = 0.0;
     for (int id : alive) {
-      const double m = numericalMass(loads.fragment_points[id]);
-      const double inertia = m * radius[id] * radius[id];
+      const double m = body_mass[id] = numericalMass(loads.fragment_points[id]);
+      const double inertia = body_inertia[id] = m * radius[id] * radius[id];
       velocity[id] += dt * force(id) / m;
       spin[id] += dt * loads.fragment_Nm[id] / inertia;
       velocity_norm2 += m * velocity[id].squaredNorm() + inertia * spin[id] * spin[id];
@@ -130,8 +130,7 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
     }
     const double pull = force_norm2 > 0.0 ? mix * std::sqrt(velocity_norm2 / force_norm2) : 0.0;
     for (int id : alive) {
-      const double m = numericalMass(loads.fragment_points[id]);
-      const double inertia = m * radius[id] * radius[id];
+      const double m = body_mass[id], inertia = body_inertia[id];
       velocity[id] = (1.0 - mix) * velocity[id] + pull * force(id) / m;
       spin[id] = (1.0 - mix) * spin[id] + pull * loads.fragment_Nm[id] / inertia;
       moved.fragment_m[id] += dt * velocity[id];

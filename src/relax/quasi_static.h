@@ -9,8 +9,8 @@
 // and the bodies are moved by FIRE (Bitzek et al., PRL 97, 170201, 2006;
 // FIRE 2.0 of Guenole et al., Comput. Mater. Sci. 175, 109584, 2020) until
 // every load-bearing body is balanced: a true static equilibrium, whose
-// contact forces are the ones the bonds carry. Bodies whose forces balance do
-// not move, so after a split only its neighbourhood does.
+// contact forces are the ones the bonds carry. The minimisation is global:
+// every body with a residual force moves (README "Soft contacts").
 //
 // Masses are numerical (only the equilibrium is read): each body gets the
 // mass that gives it the same natural period on its contacts, so one time
@@ -21,13 +21,17 @@
 
 namespace rc {
 
+/// Carried contact force / weight at or below which a body rattles: it may
+/// fall into its cage without moving anything else, so balance checks skip it.
+constexpr double kRattlerLoadRatio = 2.0;
+
 struct QuasiStaticDef {
   SoftContactLaw law;
   /// Balanced: the net force on every load-bearing body below this share of
   /// what it carries (sum of |contact force|, at least stress x its particle
   /// diameter), its moment below that times its bounding radius, and the
-  /// platen's below this share of its load. Box2D's float positions set a floor
-  /// of about 1e-4 on the small specimen.
+  /// platen's below this share of its load. Overlaps are read in double
+  /// precision: from Box2D's float positions the floor was about 1e-3.
   double force_tolerance = 1e-3;
   double stress_Pa = 1e6; ///< sets the force scale of lightly loaded bodies
   long max_iterations = 20000;

@@ -7,11 +7,6 @@
 
 namespace rc {
 
-namespace {
-constexpr double kRattlerLoadRatio =
-    2.0; ///< carried contact force / weight below which a body rattles
-} // namespace
-
 bool parseRelaxProfile(std::string_view text, RelaxProfile &out) {
   for (RelaxProfile profile :
        {RelaxProfile::whole, RelaxProfile::admissible, RelaxProfile::reference, RelaxProfile::fast,
@@ -186,25 +181,23 @@ RelaxReport Relaxer::settleAll(const std::function<bool()> &stop) {
   checkStable();
   // Box2D brings a packing near rest (deposition, loading: large motions);
   // the soft-contact solve then makes it an equilibrium.
-  if (def_.profile == RelaxProfile::quasi_static && !report.stopped) {
-    const QuasiStaticReport qs = quasiStatic();
-    report.iterations = qs.iterations;
-    report.converged = report.converged && qs.converged;
-    report.platen_force_N = boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
-  }
+  if (def_.profile == RelaxProfile::quasi_static && !report.stopped)
+    report.converged = quasiStatic(report).converged && report.converged;
   return report;
 }
 
-QuasiStaticReport Relaxer::quasiStatic() {
+QuasiStaticReport Relaxer::quasiStatic(RelaxReport &report) {
   QuasiStaticDef def;
   def.law = {def_.stiffness.normal_N_per_m, def_.stiffness.shear_N_per_m};
   def.force_tolerance = def_.quasi_static_tolerance;
   def.stress_Pa = def_.stress_Pa;
   def.max_iterations = def_.quasi_static_max_iterations;
-  const QuasiStaticReport report =
+  const QuasiStaticReport qs =
       relaxQuasiStatic(world_, def, {platen_.boundary, platen_.applied_force_N});
   checkStable();
-  return report;
+  report.iterations += qs.iterations;
+  report.platen_force_N = boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
+  return qs;
 }
 
 std::vector<Pose> Relaxer::poses() const {
@@ -237,11 +230,9 @@ double Relaxer::loadBearingMotion_m(const std::vector<Pose> &since) const {
 RelaxReport Relaxer::relaxAfterChange() {
   if (def_.profile == RelaxProfile::quasi_static) {
     RelaxReport report;
-    const QuasiStaticReport qs = quasiStatic();
-    report.iterations = qs.iterations;
+    const QuasiStaticReport qs = quasiStatic(report);
     report.converged = qs.converged;
     report.skipped = qs.moved_fragments == 0;
-    report.platen_force_N = boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
     return report;
   }
   if (def_.profile != RelaxProfile::admissible) return settleAll();

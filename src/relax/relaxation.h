@@ -98,7 +98,7 @@ struct RelaxDef {
   Vec2 container_max_m = Vec2::Constant(1e300);
   double max_overlap_ratio = 0.5;
   /// Quasi-static profile: balance tolerance and iteration cap of the
-  /// soft-contact equilibrium (QuasiStaticDef), and its contact law.
+  /// soft-contact equilibrium (QuasiStaticDef); its springs are `stiffness`.
   double quasi_static_tolerance = 1e-3;
   long quasi_static_max_iterations = 20000;
 };
@@ -166,8 +166,9 @@ private:
   void addNeighbourhood(const std::vector<int> &seeds, std::vector<char> &region) const;
   long settleRegion();
   RelaxReport globalFallback(RelaxReport report);
-  /// The soft-contact equilibrium (quasi_static profile), at the def's tolerance.
-  QuasiStaticReport quasiStatic();
+  /// The soft-contact equilibrium (quasi_static profile), at the def's
+  /// tolerance; adds its iterations and platen force to `report`.
+  QuasiStaticReport quasiStatic(RelaxReport &report);
   /// Throws UnstableError if the world left the physical range.
   void checkStable() const;
 
