@@ -61,6 +61,15 @@ struct PlatenScene {
   }
 };
 
+// Splits fragment 0 in two along a line in its particle's frame.
+void splitFirstFragment(World &world, const CrackLine &line) {
+  const Fragment &whole = world.fragments()[0];
+  const SplitResult split =
+      splitAlongLine(world.particle(0).geometry, whole.cells, whole.bonds, line);
+  ASSERT_EQ(split.pieces.size(), 2u);
+  world.splitFragment(0, split.pieces);
+}
+
 double platenCarried_N(const std::vector<ContactPoint> &forces, int platen) {
   return boundaryContactForce_N(forces, platen).y();
 }
@@ -357,12 +366,8 @@ TEST(QuasiStatic, SplitClosesUnderLoadWhereBox2dOpensIt) {
     Relaxer relaxer(*scene.world, def, scene.target());
     ASSERT_TRUE(relaxer.settleAll().converged);
     World &world = *scene.world;
-    const Fragment &whole = world.fragments()[0];
-    const SplitResult split = splitAlongLine(world.particle(0).geometry, whole.cells, whole.bonds,
-                                             CrackLine{Vec2(0.0, 0.0005), Vec2(1.0, 0.0)});
-    ASSERT_EQ(split.pieces.size(), 2u);
     const double platen_before_m = world.boundaryPosition_m(scene.platen).y();
-    world.splitFragment(0, split.pieces);
+    splitFirstFragment(world, CrackLine{Vec2(0.0, 0.0005), Vec2(1.0, 0.0)});
     ASSERT_TRUE(relaxer.relaxAfterChange().converged);
     world.updateContacts();
     int cut_points = 0;
@@ -382,4 +387,58 @@ TEST(QuasiStatic, SplitClosesUnderLoadWhereBox2dOpensIt) {
     else
       EXPECT_LT(platen_moved_m, 0.0);
   }
+}
+
+// Local relaxation moves only what a change puts out of balance, and reaches
+// the equilibrium the global one does. Beside the platen scene, a second
+// cluster is pressed between its own floor and a fixed lid (5 um of overlap):
+// loaded, so it is checked, but not connected to the first. A split of the
+// first cluster under the platen leaves the second exactly where it was, and
+// the platen settles as far as with every body moving, within 1e-3 of the
+// settlement (each solve balances to 1e-6 of the loads).
+TEST(QuasiStatic, LocalRelaxationMovesOnlyWhatAChangeUnbalances) {
+  double settlement_m[2] = {0.0, 0.0};
+  for (const bool local : {false, true}) {
+    SCOPED_TRACE(local ? "local" : "global");
+    PlatenScene scene;
+    World &world = *scene.world;
+    const double x = 0.2;
+    const Particle &first = world.particle(0);
+    double low = 1e9, high = -1e9; // the cluster's extent in y, particle frame
+    for (std::size_t cell = 0; cell < first.geometry.cell_centres_m.size(); ++cell)
+      for (const Vec2 &corner : first.geometry.hexagonOutline_m(int(cell))) {
+        low = std::min(low, corner.y());
+        high = std::max(high, corner.y());
+      }
+    const int pressed = world.addParticle(first, Pose{Vec2(x, -low), 0.0});
+    world.addBoundary({x, -0.005}, {0.02, 0.005}, BoundaryMotion::fixed, 0.7);
+    world.addBoundary({x, high - low - 5e-6 + 0.005}, {0.02, 0.005}, BoundaryMotion::fixed, 0.7);
+    RelaxDef def = scene.relaxDef();
+    def.profile = RelaxProfile::quasi_static;
+    def.quasi_static_tolerance = 1e-6;
+    def.quasi_static_local = local;
+    Relaxer relaxer(world, def, scene.target());
+    ASSERT_TRUE(relaxer.settleAll().converged);
+    double pressed_carried_N = 0.0;
+    for (const ContactPoint &c : world.contacts())
+      if (c.a.fragment == pressed || c.b.fragment == pressed) pressed_carried_N += c.normal_force_N;
+    EXPECT_GT(pressed_carried_N, 100.0 * world.fragmentMass_kg(pressed) * 9.81);
+    const Pose pressed_before = world.fragmentPose(pressed);
+    const double platen_before_m = world.boundaryPosition_m(scene.platen).y();
+    splitFirstFragment(world, CrackLine{Vec2(0.0005, 0.0), Vec2(0.0, 1.0)});
+    const RelaxReport report = relaxer.relaxAfterChange();
+    ASSERT_TRUE(report.converged);
+    settlement_m[local] = platen_before_m - world.boundaryPosition_m(scene.platen).y();
+    const Pose pressed_after = world.fragmentPose(pressed);
+    if (local) {
+      EXPECT_EQ(report.region_fragments, 2);
+      EXPECT_EQ(pressed_after.position_m, pressed_before.position_m);
+      EXPECT_EQ(pressed_after.angle_rad, pressed_before.angle_rad);
+      const RelaxReport again = relaxer.relaxAfterChange();
+      EXPECT_TRUE(again.skipped);
+      EXPECT_EQ(again.iterations, 0);
+    }
+  }
+  EXPECT_GT(settlement_m[0], 0.0);
+  EXPECT_NEAR(settlement_m[1], settlement_m[0], 1e-3 * settlement_m[0]);
 }

@@ -52,32 +52,81 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
   BodyLoads loads;
   world.softContactLoads(def.law, nullptr, loads);
 
+  auto force = [&](int id) -> Vec2 { return loads.fragment_N[id] + mass[id] * gravity; };
+  auto platenForce = [&] {
+    return servo ? loads.boundary_y_N[platen.boundary] - platen.applied_force_N : 0.0;
+  };
+  // Residuals as shares of their tolerance (balanced at or below 1). A body
+  // the last loads did not reach (0 points) has nothing to balance.
+  auto bodyResidual = [&](int id) {
+    if (loads.fragment_carried_N[id] <= kRattlerLoadRatio * mass[id] * gravity.norm()) return 0.0;
+    const double limit_N = def.force_tolerance * std::max(loads.fragment_carried_N[id], scale[id]);
+    return std::max(force(id).norm() / limit_N,
+                    std::abs(loads.fragment_Nm[id]) / (limit_N * radius[id]));
+  };
+  auto platenResidual = [&] {
+    if (!servo || (def.local && loads.boundary_points[platen.boundary] == 0)) return 0.0;
+    return std::abs(platenForce()) / (def.force_tolerance * std::abs(platen.applied_force_N));
+  };
+
+  // The bodies FIRE moves: every one, or (local) those out of balance, joined
+  // by any resting body their motion puts out of balance.
+  MovingBodies moving;
+  moving.fragment.assign(fragment_count, 0);
+  moving.boundary.assign(std::size_t(world.boundaryCount()), 0);
+  std::vector<int> movers;
+  bool platen_moves = false;
+  auto admitUnbalanced = [&] {
+    for (int id : alive)
+      if (!moving.fragment[id] && (!def.local || bodyResidual(id) > 1.0)) {
+        moving.fragment[id] = 1;
+        movers.push_back(id);
+      }
+    if (servo && !platen_moves && (!def.local || platenResidual() > 1.0)) {
+      platen_moves = true;
+      moving.boundary[platen.boundary] = 1;
+    }
+  };
+  admitUnbalanced();
+
   // Numerical masses: every body's stiffness on its contacts is at most
   // 2 (kn + ks) per point (Gershgorin, a neighbour moving the other way), so
   // this mass gives each a natural frequency of at most 1 per unit time.
   const double point_stiffness = 2.0 * (def.law.normal_N_per_m + def.law.shear_N_per_m);
   auto numericalMass = [&](int points) { return point_stiffness * std::max(points, 1); };
   std::vector<double> body_mass(fragment_count, 0.0), body_inertia(fragment_count, 0.0);
-  auto force = [&](int id) -> Vec2 { return loads.fragment_N[id] + mass[id] * gravity; };
-  auto platenForce = [&] {
-    return servo ? loads.boundary_y_N[platen.boundary] - platen.applied_force_N : 0.0;
+
+  // Contact geometry: Box2D's collision every collide_every iterations, after
+  // the region grew, once the bodies may have travelled carry_travel_m since,
+  // and to confirm a balance found on carried geometry; in between carried by
+  // the increments.
+  double travel_m = 0.0; // bound on any body's travel since the last collision
+  std::size_t movers_at_collision = movers.size();
+  bool exact = true; // the loads are of a collision pass
+  auto worstResidual = [&] {
+    double worst = platenResidual();
+    for (int id : alive) worst = std::max(worst, bodyResidual(id));
+    return worst;
   };
 
   double dt = kStartStep, mix = kMixStart;
   int positive_steps = 0;
   for (;;) {
     if (report.iterations % def.check_every == 0) {
-      double worst = 0.0;
-      for (int id : alive) {
-        if (loads.fragment_carried_N[id] <= kRattlerLoadRatio * mass[id] * gravity.norm()) continue;
-        const double limit_N =
-            def.force_tolerance * std::max(loads.fragment_carried_N[id], scale[id]);
-        worst = std::max({worst, force(id).norm() / limit_N,
-                          std::abs(loads.fragment_Nm[id]) / (limit_N * radius[id])});
+      double worst = worstResidual();
+      if (worst <= 1.0 && !exact) {
+        world.softContactLoads(def.law, nullptr, loads, def.local ? &moving : nullptr);
+        exact = true;
+        travel_m = 0.0;
+        worst = worstResidual();
       }
-      if (servo)
-        worst = std::max(worst, std::abs(platenForce()) /
-                                    (def.force_tolerance * std::abs(platen.applied_force_N)));
+      // A local pass saw only its region: confirm over every contact.
+      if (worst <= 1.0 && def.local && report.iterations > 0) {
+        world.softContactLoads(def.law, nullptr, loads);
+        ++report.full_passes;
+        admitUnbalanced();
+        worst = worstResidual();
+      }
       report.worst_residual = worst;
       if (worst <= 1.0) {
         report.converged = true;
@@ -87,8 +136,8 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
     }
 
     // FIRE: keep going downhill while the power is positive, else stop and restart slower.
-    double power = servo ? platenForce() * platen_velocity : 0.0;
-    for (int id : alive) power += force(id).dot(velocity[id]) + loads.fragment_Nm[id] * spin[id];
+    double power = platen_moves ? platenForce() * platen_velocity : 0.0;
+    for (int id : movers) power += force(id).dot(velocity[id]) + loads.fragment_Nm[id] * spin[id];
     if (power > 0.0) {
       if (++positive_steps > kDelaySteps) {
         dt = std::min(dt * kStepGrowth, kMaxStep);
@@ -99,20 +148,20 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
       dt = std::max(dt * kStepCut, kMinStep);
       mix = kMixStart;
       // FIRE 2.0: back up half a step, the overshoot that made the power negative.
-      for (int id : alive) {
+      for (int id : movers) {
         moved.fragment_m[id] -= 0.5 * dt * velocity[id];
         moved.fragment_rad[id] -= 0.5 * dt * spin[id];
         velocity[id] = Vec2::Zero();
         spin[id] = 0.0;
       }
-      if (servo) moved.boundary_y_m[platen.boundary] -= 0.5 * dt * platen_velocity;
+      if (platen_moves) moved.boundary_y_m[platen.boundary] -= 0.5 * dt * platen_velocity;
       platen_velocity = 0.0;
     }
 
     // Semi-implicit Euler, then FIRE's mixing of the velocity toward the force
     // (in mass-weighted norms: the bodies have different masses).
     double velocity_norm2 = 0.0, force_norm2 = 0.0;
-    for (int id : alive) {
+    for (int id : movers) {
       const double m = body_mass[id] = numericalMass(loads.fragment_points[id]);
       const double inertia = body_inertia[id] = m * radius[id] * radius[id];
       velocity[id] += dt * force(id) / m;
@@ -122,46 +171,61 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
           force(id).squaredNorm() / m + loads.fragment_Nm[id] * loads.fragment_Nm[id] / inertia;
     }
     double platen_mass = 0.0;
-    if (servo) {
+    if (platen_moves) {
       platen_mass = numericalMass(loads.boundary_points[platen.boundary]);
       platen_velocity += dt * platenForce() / platen_mass;
       velocity_norm2 += platen_mass * platen_velocity * platen_velocity;
       force_norm2 += platenForce() * platenForce() / platen_mass;
     }
     const double pull = force_norm2 > 0.0 ? mix * std::sqrt(velocity_norm2 / force_norm2) : 0.0;
-    for (int id : alive) {
+    for (int id : movers) {
       const double m = body_mass[id], inertia = body_inertia[id];
       velocity[id] = (1.0 - mix) * velocity[id] + pull * force(id) / m;
       spin[id] = (1.0 - mix) * spin[id] + pull * loads.fragment_Nm[id] / inertia;
       moved.fragment_m[id] += dt * velocity[id];
       moved.fragment_rad[id] += dt * spin[id];
     }
-    if (servo) {
+    if (platen_moves) {
       platen_velocity = (1.0 - mix) * platen_velocity + pull * platenForce() / platen_mass;
       moved.boundary_y_m[platen.boundary] += dt * platen_velocity;
     }
 
-    for (int id : alive) {
+    double largest_step_m = platen_moves ? std::abs(moved.boundary_y_m[platen.boundary]) : 0.0;
+    for (int id : movers) {
       if (moved.fragment_m[id].isZero(0.0) && moved.fragment_rad[id] == 0.0) continue;
+      largest_step_m = std::max(largest_step_m, moved.fragment_m[id].norm() +
+                                                    std::abs(moved.fragment_rad[id]) * radius[id]);
       centre[id] += moved.fragment_m[id];
       angle[id] += moved.fragment_rad[id];
       world.placeFragment(id, centre[id], angle[id]);
       ever_moved[id] = 1;
     }
-    if (servo && moved.boundary_y_m[platen.boundary] != 0.0) {
+    if (platen_moves && moved.boundary_y_m[platen.boundary] != 0.0) {
       platen_y += moved.boundary_y_m[platen.boundary];
       world.placeBoundary(platen.boundary, platen_y);
     }
-    world.softContactLoads(def.law, &moved, loads);
-    for (int id : alive) {
+    travel_m += largest_step_m;
+    const bool collide = (report.iterations + 1) % std::max(1, def.collide_every) == 0 ||
+                         movers.size() != movers_at_collision || travel_m > def.carry_travel_m;
+    world.softContactLoads(def.law, &moved, loads, def.local ? &moving : nullptr,
+                           collide ? ContactGeometry::collide : ContactGeometry::carry);
+    exact = collide;
+    report.collisions += collide;
+    if (collide) {
+      travel_m = 0.0;
+      movers_at_collision = movers.size();
+    }
+    for (int id : movers) {
       moved.fragment_m[id] = Vec2::Zero();
       moved.fragment_rad[id] = 0.0;
     }
-    if (servo) moved.boundary_y_m[platen.boundary] = 0.0;
+    if (platen_moves) moved.boundary_y_m[platen.boundary] = 0.0;
+    if (def.local) admitUnbalanced();
     ++report.iterations;
   }
   world.finishPlacing();
   report.moved_fragments = int(std::count(ever_moved.begin(), ever_moved.end(), 1));
+  report.region_fragments = int(movers.size());
   return report;
 }
 

@@ -9,8 +9,10 @@
 // and the bodies are moved by FIRE (Bitzek et al., PRL 97, 170201, 2006;
 // FIRE 2.0 of Guenole et al., Comput. Mater. Sci. 175, 109584, 2020) until
 // every load-bearing body is balanced: a true static equilibrium, whose
-// contact forces are the ones the bonds carry. The minimisation is global:
-// every body with a residual force moves (README "Soft contacts").
+// contact forces are the ones the bonds carry. The minimisation is global
+// (every body moves) or local: only the bodies out of balance move, and the
+// region grows by every resting body their motion unbalances (README "Soft
+// contacts").
 //
 // Masses are numerical (only the equilibrium is read): each body gets the
 // mass that gives it the same natural period on its contacts, so one time
@@ -36,6 +38,18 @@ struct QuasiStaticDef {
   double stress_Pa = 1e6; ///< sets the force scale of lightly loaded bodies
   long max_iterations = 20000;
   int check_every = 10; ///< iterations between balance checks
+  /// Most iterations per Box2D collision (1: every one); in between the
+  /// contact points are carried by the bodies' increments
+  /// (ContactGeometry::carry). Collided again sooner once a body may have
+  /// travelled carry_travel_m (a new contact can then have begun), and
+  /// before a balance found on carried geometry is accepted.
+  int collide_every = 10;
+  double carry_travel_m = 1e-6;
+  /// Move only the bodies out of balance, and those their motion puts out of
+  /// balance, instead of every body: the cost of a relaxation then goes with
+  /// the region a change disturbs. Converged when a pass over every contact
+  /// finds every body balanced, as the global minimisation is.
+  bool local = false;
 };
 
 /// The servo platen of a scene: a force-controlled boundary that moves only vertically.
@@ -49,7 +63,10 @@ struct QuasiStaticReport {
   bool converged = false;
   /// Largest residual at the end, as a share of its tolerance scale.
   double worst_residual = 0.0;
-  int moved_fragments = 0; ///< fragments that moved at all
+  int moved_fragments = 0;  ///< fragments that moved at all
+  int region_fragments = 0; ///< fragments FIRE moved (local: the region it grew to)
+  int full_passes = 0;      ///< local: passes over every contact that confirmed the balance
+  long collisions = 0;      ///< iterations that ran Box2D's collision (the rest carried)
 };
 
 /// Moves the alive fragments and the platen to the soft-contact equilibrium

@@ -38,6 +38,8 @@ RelaxDef referenceOf(RelaxDef def) {
   if (def.profile == RelaxProfile::quasi_static) {
     def.quasi_static_tolerance /= 10.0;
     def.quasi_static_max_iterations *= 5;
+    def.quasi_static_local = false;
+    def.quasi_static_collide_every = 1;
   } else {
     def.profile = RelaxProfile::reference;
   }
@@ -133,6 +135,10 @@ void Relaxer::checkStable() const {
 
 RelaxReport Relaxer::settleAll(const std::function<bool()> &stop) {
   RelaxReport report;
+  if (def_.profile == RelaxProfile::quasi_static && !def_.settle_dynamics_first) {
+    report.converged = quasiStatic(report, false).converged;
+    return report;
+  }
   // Fast: the platen force's test off (one step's impulses scatter by about
   // 1 %, so it mostly waits for a lucky step) and the strain tested twice as often.
   const bool fast = def_.profile == RelaxProfile::fast;
@@ -179,23 +185,26 @@ RelaxReport Relaxer::settleAll(const std::function<bool()> &stop) {
     }
   }
   checkStable();
-  // Box2D brings a packing near rest (deposition, loading: large motions);
-  // the soft-contact solve then makes it an equilibrium.
+  // Box2D brings a packing near rest (large motions); the soft-contact
+  // solve then makes it an equilibrium.
   if (def_.profile == RelaxProfile::quasi_static && !report.stopped)
-    report.converged = quasiStatic(report).converged && report.converged;
+    report.converged = quasiStatic(report, false).converged && report.converged;
   return report;
 }
 
-QuasiStaticReport Relaxer::quasiStatic(RelaxReport &report) {
+QuasiStaticReport Relaxer::quasiStatic(RelaxReport &report, bool local) {
   QuasiStaticDef def;
   def.law = {def_.stiffness.normal_N_per_m, def_.stiffness.shear_N_per_m};
   def.force_tolerance = def_.quasi_static_tolerance;
   def.stress_Pa = def_.stress_Pa;
   def.max_iterations = def_.quasi_static_max_iterations;
+  def.local = local;
+  def.collide_every = def_.quasi_static_collide_every;
   const QuasiStaticReport qs =
       relaxQuasiStatic(world_, def, {platen_.boundary, platen_.applied_force_N});
   checkStable();
   report.iterations += qs.iterations;
+  report.region_fragments = std::max(report.region_fragments, qs.region_fragments);
   report.platen_force_N = boundaryContactForce_N(world_.contacts(), platen_.boundary).y();
   return qs;
 }
@@ -230,9 +239,10 @@ double Relaxer::loadBearingMotion_m(const std::vector<Pose> &since) const {
 RelaxReport Relaxer::relaxAfterChange() {
   if (def_.profile == RelaxProfile::quasi_static) {
     RelaxReport report;
-    const QuasiStaticReport qs = quasiStatic(report);
+    const QuasiStaticReport qs = quasiStatic(report, def_.quasi_static_local);
     report.converged = qs.converged;
     report.skipped = qs.moved_fragments == 0;
+    report.rounds = qs.full_passes; // a local relaxation's confirmations
     return report;
   }
   if (def_.profile != RelaxProfile::admissible) return settleAll();

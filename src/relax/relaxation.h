@@ -18,7 +18,7 @@
 // The fast profile is the paper's criterion alone (the strain increment),
 // tested twice as often: about 4 times fewer steps than the default, the same
 // creep strain and lambda_t, but more failures in the ensemble (README).
-// The quasi_static profile replaces Box2D's rigid contacts after loading by
+// The quasi_static profile replaces Box2D's rigid contacts after deposition by
 // soft ones brought to a true static equilibrium (quasi_static.h): Box2D
 // rests polygon contacts 15 um apart, so its settles push every split's
 // pieces apart, which soft contacts do not (README "Soft contacts").
@@ -101,6 +101,16 @@ struct RelaxDef {
   /// soft-contact equilibrium (QuasiStaticDef); its springs are `stiffness`.
   double quasi_static_tolerance = 1e-3;
   long quasi_static_max_iterations = 20000;
+  /// Quasi-static profile: after a change, move only the region out of
+  /// balance (QuasiStaticDef::local); loading and the reference are global.
+  bool quasi_static_local = false;
+  /// Quasi-static profile: iterations per collision pass (QuasiStaticDef::collide_every).
+  int quasi_static_collide_every = 10;
+  /// Quasi-static profile: settleAll lets Box2D bring the packing near rest
+  /// before the minimisation (large motions: a scene built with gaps). From
+  /// a deposited specimen the minimisation loads it alone: 5 times faster on
+  /// oedometer_small, the same ensemble (README "Soft contacts").
+  bool settle_dynamics_first = true;
 };
 
 /// A relaxation that went numerically unstable: the message says what and where.
@@ -112,7 +122,8 @@ public:
 /// The reference profile's criteria from the given ones: strain, force and
 /// motion tolerances / 10 (motion 1e-3 where it is not checked), the platen
 /// force averaged over the check interval, step cap x 5. A quasi-static
-/// profile stays quasi-static with its balance tolerance / 10.
+/// profile stays quasi-static with its balance tolerance / 10, global, with
+/// a collision pass every iteration.
 RelaxDef referenceOf(RelaxDef def);
 
 /// What one relaxation did.
@@ -167,8 +178,8 @@ private:
   long settleRegion();
   RelaxReport globalFallback(RelaxReport report);
   /// The soft-contact equilibrium (quasi_static profile), at the def's
-  /// tolerance; adds its iterations and platen force to `report`.
-  QuasiStaticReport quasiStatic(RelaxReport &report);
+  /// tolerance, local or global; adds its iterations and platen force to `report`.
+  QuasiStaticReport quasiStatic(RelaxReport &report, bool local);
   /// Throws UnstableError if the world left the physical range.
   void checkStable() const;
 

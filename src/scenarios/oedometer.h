@@ -175,7 +175,8 @@ struct OedometerResult {
   int warnings_step_cap = 0;
   RelaxCounts relax_counts;
   double time_settling_s = 0.0, time_contacts_s = 0.0, time_bonds_s = 0.0, time_cracks_s = 0.0;
-  double time_rebuild_s = 0.0; ///< making the world again at event boundaries
+  double time_rebuild_s = 0.0;  ///< making the world again at event boundaries
+  double time_relaxing_s = 0.0; ///< of time_settling_s, the relaxations after failures
   std::vector<CreepRow> creep;
   std::vector<FailureRow> failures;
   std::vector<DefectRow> defects;                 ///< with OedometerDef::probe_defect

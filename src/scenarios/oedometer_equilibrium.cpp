@@ -23,9 +23,19 @@ void OedometerTest::makeRelaxers() {
   if (dynamic.profile == RelaxProfile::quasi_static) dynamic.profile = RelaxProfile::whole;
   preparation_relaxer_ = std::make_unique<Relaxer>(
       *world_, dynamic, PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
+  // Box2D profiles load with the reference's criteria. Soft contacts load by
+  // the minimisation alone from the deposited specimen (at rest already), at
+  // the creep relaxations' tolerance, over every body: on oedometer_small 20
+  // times faster than a Box2D reference settle and a solve to tolerance / 10,
+  // with the same ensemble (README "Soft contacts").
+  RelaxDef loading = relax.profile == RelaxProfile::reference ? relax : referenceOf(relax);
+  if (relax.profile == RelaxProfile::quasi_static) {
+    loading = relax;
+    loading.settle_dynamics_first = false;
+    loading.quasi_static_local = false;
+  }
   loading_relaxer_ = std::make_unique<Relaxer>(
-      *world_, relax.profile == RelaxProfile::reference ? relax : referenceOf(relax),
-      PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
+      *world_, loading, PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
   if (def_.probe_defect) {
     reference_relaxer_ = std::make_unique<Relaxer>(
         *world_, referenceOf(relax), PlatenTarget{top_, 0.0, 0.0, [this] { return gap_m(); }});
@@ -65,7 +75,9 @@ long OedometerTest::relaxAfterFailures() {
   }
   counts.rounds += report.rounds;
   relaxed_forces_ = std::move(report.forces);
-  result_.time_settling_s += secondsSince(start);
+  const double seconds = secondsSince(start);
+  result_.time_settling_s += seconds;
+  result_.time_relaxing_s += seconds;
   if (reference_relaxer_) probeDefect(report, strain_before);
   return report.steps + report.iterations;
 }

@@ -138,6 +138,16 @@ std::vector<ParamSpec> oedometerParams() {
                   "quasi_static profile: a load-bearing body is balanced when its net force is "
                   "below this share of what it carries (at least stress x its diameter)",
                   d.relax.quasi_static_tolerance, 1e-9, 1.0),
+      flagParam("numerics.quasi_static_local",
+                "quasi_static profile: after a failure move only the bodies out of balance "
+                "and those their motion unbalances, confirmed over every contact (loading "
+                "and the reference stay global)",
+                d.relax.quasi_static_local),
+      integerParam("numerics.quasi_static_collide_every",
+                   "quasi_static profile: minimisation iterations per Box2D collision pass; in "
+                   "between the contact points move with the bodies (1: collide every "
+                   "iteration, as the reference does)",
+                   d.relax.quasi_static_collide_every, 1, 1000),
       numberParam("numerics.strain_tolerance", "",
                   "equilibrium: strain increment / accumulated strain", d.relax.strain_tolerance,
                   1e-9, 1.0),
@@ -252,6 +262,8 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   relax.max_settle_steps = int(p.integer("numerics.max_settle_steps"));
   relax.imbalance_tolerance = p.number("numerics.imbalance_tolerance");
   relax.quasi_static_tolerance = p.number("numerics.quasi_static_tolerance");
+  relax.quasi_static_local = p.flag("numerics.quasi_static_local");
+  relax.quasi_static_collide_every = int(p.integer("numerics.quasi_static_collide_every"));
   relax.neighbourhood_diameters = p.number("numerics.neighbourhood_diameters");
   relax.max_rounds = int(p.integer("numerics.neighbourhood_rounds"));
   d.probe_defect = p.flag("numerics.defect_probe");

@@ -310,6 +310,7 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
   summary["run_time_s"] = {
       {"preparation", result.preparation_time_s}, // wall times all here: a resume differs
       {"equilibration", result.time_settling_s},
+      {"relaxations_after_failures", result.time_relaxing_s},
       {"contact_forces", result.time_contacts_s},
       {"bond_solves", result.time_bonds_s},
       {"crack_evaluation", result.time_cracks_s},

@@ -37,8 +37,8 @@ template <class A> void serialize(A &a, OedometerResult &r) {
     r.preparation_time_s, r.preparation_end_stress_Pa, r.initial_height_m, r.preparation_elastic_m,
     r.instantaneous_strain, r.instantaneous_elastic_strain, r.final_strain, r.end_time_s,
     r.stop_reason, r.warnings_step_cap, r.relax_counts, r.time_settling_s, r.time_contacts_s,
-    r.time_bonds_s, r.time_cracks_s, r.time_rebuild_s, r.creep, r.failures, r.defects,
-    r.fragments_prepared, r.fragments_final);
+    r.time_bonds_s, r.time_cracks_s, r.time_rebuild_s, r.time_relaxing_s, r.creep, r.failures,
+    r.defects, r.fragments_prepared, r.fragments_final);
 }
 template <class A> void serialize(A &a, MtsResult &m) {
   a(m.kink_angle_rad, m.equivalent_Pa_sqrt_m);

@@ -46,35 +46,71 @@ struct PreciseTransform {
     return {cos * v.x - sin * v.y, sin * v.x + cos * v.y};
   }
   Eigen::Vector2d apply(const b2Vec2 &v) const { return rotate(v) + position; }
+  Eigen::Vector2d apply(const Eigen::Vector2d &v) const {
+    return Eigen::Vector2d(cos * v.x() - sin * v.y(), sin * v.x() + cos * v.y()) + position;
+  }
 };
 
 /// What b2WorldManifold::Initialize gives (normal from A to B, points midway
 /// between the rounded surfaces, separations between them), in double from
-/// double transforms: the manifold's local points are exact to float in their
-/// bodies' frames, so the separations are exact to about 1e-7 of a cell.
+/// double transforms. Box2D computes a face manifold's clip points in float
+/// world coordinates: 15 nm off the incident edge at 200 mm in mm units,
+/// which is 1e-3 of a contact's force in the overlap. They are put back on
+/// the incident polygon's edge, whose vertices are exact in its frame, so
+/// the separations are exact to about 1e-7 of a cell.
 struct PreciseManifold {
   Eigen::Vector2d normal = Eigen::Vector2d::Zero();
   Eigen::Vector2d points[b2_maxManifoldPoints];
   double separations[b2_maxManifoldPoints] = {};
 };
+/// A clip point (incident frame) moved onto the incident polygon's edge that
+/// faces the reference normal (incident frame), as b2CollidePolygons chose it.
+inline Eigen::Vector2d onIncidentEdge(const b2Shape &incident, const Eigen::Vector2d &normal,
+                                      const b2Vec2 &point) {
+  if (incident.GetType() != b2Shape::e_polygon) return {point.x, point.y};
+  const auto &polygon = static_cast<const b2PolygonShape &>(incident);
+  int edge = 0;
+  double most_opposed = 1e300;
+  for (int i = 0; i < polygon.m_count; ++i) {
+    const double d = normal.x() * polygon.m_normals[i].x + normal.y() * polygon.m_normals[i].y;
+    if (d < most_opposed) {
+      most_opposed = d;
+      edge = i;
+    }
+  }
+  const b2Vec2 &v1 = polygon.m_vertices[edge],
+               &v2 = polygon.m_vertices[edge + 1 < polygon.m_count ? edge + 1 : 0];
+  const double ex = double(v2.x) - v1.x, ey = double(v2.y) - v1.y;
+  const double t =
+      ((double(point.x) - v1.x) * ex + (double(point.y) - v1.y) * ey) / (ex * ex + ey * ey);
+  const Eigen::Vector2d on_edge(v1.x + t * ex, v1.y + t * ey);
+  // Far off that edge (a near tie in the choice of edge): leave it.
+  const double off2 = (on_edge - Eigen::Vector2d(point.x, point.y)).squaredNorm();
+  return off2 < 1e-6 * (ex * ex + ey * ey) ? on_edge : Eigen::Vector2d(point.x, point.y);
+}
 /// A face manifold's points: the reference face on `ref`, the clip points on `inc`.
-inline void facePoints(const b2Manifold &m, const PreciseTransform &ref, double radius_ref,
-                       const PreciseTransform &inc, double radius_inc, PreciseManifold &out) {
+inline void facePoints(const b2Manifold &m, const PreciseTransform &ref, const b2Shape &ref_shape,
+                       const PreciseTransform &inc, const b2Shape &inc_shape,
+                       PreciseManifold &out) {
   out.normal = ref.rotate(m.localNormal);
   const Eigen::Vector2d plane = ref.apply(m.localPoint);
+  // The reference normal in the incident body's frame.
+  const Eigen::Vector2d normal_inc(inc.cos * out.normal.x() + inc.sin * out.normal.y(),
+                                   -inc.sin * out.normal.x() + inc.cos * out.normal.y());
   for (int i = 0; i < m.pointCount; ++i) {
-    const Eigen::Vector2d clip = inc.apply(m.points[i].localPoint);
+    const Eigen::Vector2d clip =
+        inc.apply(onIncidentEdge(inc_shape, normal_inc, m.points[i].localPoint));
     const Eigen::Vector2d on_ref =
-        clip + (radius_ref - (clip - plane).dot(out.normal)) * out.normal;
-    const Eigen::Vector2d on_inc = clip - radius_inc * out.normal;
+        clip + (ref_shape.m_radius - (clip - plane).dot(out.normal)) * out.normal;
+    const Eigen::Vector2d on_inc = clip - inc_shape.m_radius * out.normal;
     out.points[i] = 0.5 * (on_ref + on_inc);
     out.separations[i] = (on_inc - on_ref).dot(out.normal);
   }
 }
 
 inline PreciseManifold preciseManifold(const b2Manifold &m, const PreciseTransform &xf_a,
-                                       double radius_a, const PreciseTransform &xf_b,
-                                       double radius_b) {
+                                       const b2Shape &shape_a, const PreciseTransform &xf_b,
+                                       const b2Shape &shape_b) {
   PreciseManifold out;
   if (m.pointCount == 0) return out;
   switch (m.type) {
@@ -82,16 +118,17 @@ inline PreciseManifold preciseManifold(const b2Manifold &m, const PreciseTransfo
     const Eigen::Vector2d a = xf_a.apply(m.localPoint), b = xf_b.apply(m.points[0].localPoint);
     out.normal =
         (b - a).norm() > 1e-12 ? Eigen::Vector2d((b - a).normalized()) : Eigen::Vector2d(1.0, 0.0);
-    const Eigen::Vector2d ca = a + radius_a * out.normal, cb = b - radius_b * out.normal;
+    const Eigen::Vector2d ca = a + shape_a.m_radius * out.normal,
+                          cb = b - shape_b.m_radius * out.normal;
     out.points[0] = 0.5 * (ca + cb);
     out.separations[0] = (cb - ca).dot(out.normal);
     break;
   }
   case b2Manifold::e_faceA:
-    facePoints(m, xf_a, radius_a, xf_b, radius_b, out);
+    facePoints(m, xf_a, shape_a, xf_b, shape_b, out);
     break;
   case b2Manifold::e_faceB:
-    facePoints(m, xf_b, radius_b, xf_a, radius_a, out);
+    facePoints(m, xf_b, shape_b, xf_a, shape_a, out);
     out.normal = -out.normal; // Box2D's convention: from A to B
     break;
   }

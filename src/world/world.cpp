@@ -17,15 +17,19 @@ namespace {
 // Body user data: fragment id + 1 in the low half, boundary id + 1 above it.
 constexpr uintptr_t kBoundaryTag = uintptr_t(1) << 32;
 
-BodyRef bodyRef(b2Fixture *fixture) {
+BodyRef bodyRef(const b2Body *body) {
   BodyRef ref;
-  const uintptr_t tag = fixture->GetBody()->GetUserData().pointer;
-  if (tag >= kBoundaryTag) {
+  const uintptr_t tag = const_cast<b2Body *>(body)->GetUserData().pointer;
+  if (tag >= kBoundaryTag)
     ref.boundary = int(tag - kBoundaryTag) - 1;
-  } else {
+  else
     ref.fragment = int(tag) - 1;
-    ref.cell = int(fixture->GetUserData().pointer) - 1;
-  }
+  return ref;
+}
+
+BodyRef bodyRef(b2Fixture *fixture) {
+  BodyRef ref = bodyRef(fixture->GetBody());
+  if (ref.fragment >= 0) ref.cell = int(fixture->GetUserData().pointer) - 1;
   return ref;
 }
 
@@ -58,6 +62,12 @@ struct BodySweep {
   friend type memberOf(BodySweep);
 };
 template struct MemberAccess<BodySweep, &b2Body::m_sweep>;
+// Recomputing one contact's manifold, which Box2D does only for all at once.
+struct ContactUpdate {
+  using type = void (b2Contact::*)(b2ContactListener *);
+  friend type memberOf(ContactUpdate);
+};
+template struct MemberAccess<ContactUpdate, &b2Contact::Update>;
 
 // A placed body's fixtures need their broadphase proxies moved only once it has
 // moved by a share of Box2D's AABB margin: before that, every pair it can touch
@@ -148,7 +158,6 @@ b2Body *World::createFragmentBody(int fragment_id, const b2Vec2 &position, float
   Fragment &fragment = fragments_[fragment_id];
   const Particle &particle = particles_[fragment.particle];
   const ClusterGeometry &geometry = particle.geometry;
-  const Scale &s = def_.scale;
 
   b2BodyDef body_def;
   body_def.type = b2_dynamicBody;
@@ -292,6 +301,7 @@ void World::setBoundaryForce(int boundary, double force_y_N) {
 std::vector<int> World::splitFragment(int fragment_id, const std::vector<FragmentPiece> &pieces) {
   Fragment &parent = fragments_.at(fragment_id);
   if (!parent.alive) throw std::logic_error("splitting a fragment that no longer exists");
+  soft_points_.clear();
   b2Body *old_body = parent.body;
   const Pose pose = fragmentPose(fragment_id);
   const b2Vec2 velocity = old_body->GetLinearVelocity();
@@ -366,6 +376,7 @@ void World::step() {
     fragment.body->SetAngularVelocity(angular_keep * fragment.body->GetAngularVelocity());
   }
   contacts_.clear();
+  soft_points_.clear();
   world_->Step(float(def_.time_step_s * s.box2d_time_per_second), def_.velocity_iterations,
                def_.position_iterations);
 }
@@ -387,6 +398,7 @@ void World::readContactList() {
 }
 
 void World::collideNow() {
+  soft_points_.clear();
   // What Box2D's Step does before it moves anything: pairs of moved or new
   // proxies become contacts, and every contact's manifold is recomputed (old
   // impulses kept by feature id for warm starting).
@@ -474,8 +486,8 @@ double World::fragmentBoundingRadius_m(int fragment) const {
 }
 
 void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *moved,
-                             BodyLoads &loads) {
-  collideNow();
+                             BodyLoads &loads, const MovingBodies *moving,
+                             ContactGeometry geometry) {
   const Scale &s = def_.scale;
   const double dt = def_.time_step_s * s.box2d_time_per_second;
   const std::size_t fragment_count = fragments_.size(), boundary_count = boundaries_.size();
@@ -485,9 +497,49 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
   loads.fragment_points.assign(fragment_count, 0);
   loads.boundary_y_N.assign(boundary_count, 0.0);
   loads.boundary_points.assign(boundary_count, 0);
-  std::vector<Vec2> centre_m(fragment_count, Vec2::Zero());
-  for (std::size_t i = 0; i < fragment_count; ++i)
-    if (fragments_[i].alive) centre_m[i] = s.toMetres(fragments_[i].body->GetWorldCenter());
+  // Centres and the poses placeFragment set (Box2D's float pose is their
+  // rounding), computed once per body on first use.
+  std::vector<Vec2> centre_m(fragment_count);
+  std::vector<box2d_reading::PreciseTransform> fragment_xf(fragment_count),
+      boundary_xf(boundary_count);
+  std::vector<char> fragment_known(fragment_count, 0), boundary_known(boundary_count, 0),
+      centre_known(fragment_count, 0);
+  auto knowCentre = [&](const BodyRef &ref) {
+    if (ref.fragment < 0 || centre_known[ref.fragment]) return;
+    centre_known[ref.fragment] = 1;
+    centre_m[ref.fragment] = s.toMetres(fragments_[ref.fragment].body->GetWorldCenter());
+  };
+  auto preciseTransform = [&](const b2Body *body) {
+    box2d_reading::PreciseTransform xf;
+    const auto it = precise_.find(body);
+    if (it != precise_.end() && it->second.rounded == body->GetPosition() &&
+        it->second.rounded_angle == body->GetAngle()) {
+      xf.position = Vec2(it->second.x, it->second.y);
+      xf.cos = std::cos(it->second.angle);
+      xf.sin = std::sin(it->second.angle);
+    } else {
+      const b2Transform &t = body->GetTransform();
+      xf.position = Vec2(t.p.x, t.p.y);
+      xf.cos = t.q.c;
+      xf.sin = t.q.s;
+    }
+    return xf;
+  };
+  auto transformOf = [&](const BodyRef &ref) -> const box2d_reading::PreciseTransform & {
+    if (ref.fragment >= 0) {
+      if (!fragment_known[ref.fragment]) {
+        fragment_known[ref.fragment] = 1;
+        fragment_xf[ref.fragment] = preciseTransform(fragments_[ref.fragment].body);
+        knowCentre(ref);
+      }
+      return fragment_xf[ref.fragment];
+    }
+    if (!boundary_known[ref.boundary]) {
+      boundary_known[ref.boundary] = 1;
+      boundary_xf[ref.boundary] = preciseTransform(boundaries_[ref.boundary]);
+    }
+    return boundary_xf[ref.boundary];
+  };
   // How far the material point at p of a body moved since the last call.
   auto displacement = [&](const BodyRef &ref, const Vec2 &p) -> Vec2 {
     if (ref.fragment >= 0) {
@@ -509,41 +561,46 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
       ++loads.boundary_points[ref.boundary];
     }
   };
-  // The pose placeFragment set, while Box2D's float pose is still its rounding;
-  // one per body, by fragment and boundary id.
-  auto transform = [&](const b2Body *body) {
-    box2d_reading::PreciseTransform xf;
-    const auto it = precise_.find(body);
-    if (it != precise_.end() && it->second.rounded == body->GetPosition() &&
-        it->second.rounded_angle == body->GetAngle()) {
-      xf.position = Vec2(it->second.x, it->second.y);
-      xf.cos = std::cos(it->second.angle);
-      xf.sin = std::sin(it->second.angle);
-    } else {
-      const b2Transform &t = body->GetTransform();
-      xf.position = Vec2(t.p.x, t.p.y);
-      xf.cos = t.q.c;
-      xf.sin = t.q.s;
+  // The springs at a point: normal on the overlap, tangential stretched by
+  // the relative motion and capped by friction; stored as Box2D impulses.
+  auto load = [&](ContactPoint &point, b2ManifoldPoint &mp) {
+    const Vec2 tangent(point.normal.y(), -point.normal.x());
+    const double normal_N = law.normal_N_per_m * std::max(0.0, -point.separation_m);
+    double tangent_N = point.tangent_force_N;
+    if (moved)
+      tangent_N -= law.shear_N_per_m *
+                   (displacement(point.b, point.point_m) - displacement(point.a, point.point_m))
+                       .dot(tangent);
+    const double cap = point.friction * normal_N;
+    tangent_N = std::clamp(tangent_N, -cap, cap);
+    point.normal_force_N = normal_N;
+    point.tangent_force_N = tangent_N;
+    mp.normalImpulse = float(s.toBox2dForce(normal_N) * dt);
+    mp.tangentImpulse = float(s.toBox2dForce(tangent_N) * dt);
+    const Vec2 on_b = normal_N * point.normal + tangent_N * tangent;
+    add(point.b, on_b, point.point_m);
+    add(point.a, -on_b, point.point_m);
+  };
+  if (geometry == ContactGeometry::carry && moved && soft_points_.size() == contacts_.size()) {
+    for (std::size_t k = 0; k < contacts_.size(); ++k) {
+      ContactPoint &point = contacts_[k];
+      knowCentre(point.a); // for the arms
+      knowCentre(point.b);
+      const Vec2 from_a = displacement(point.a, point.point_m),
+                 from_b = displacement(point.b, point.point_m);
+      point.separation_m += (from_b - from_a).dot(point.normal);
+      load(point, *soft_points_[k]);
+      point.point_m += 0.5 * (from_a + from_b);
     }
-    return xf;
-  };
-  std::vector<box2d_reading::PreciseTransform> fragment_xf(fragment_count),
-      boundary_xf(boundary_count);
-  for (std::size_t i = 0; i < fragment_count; ++i)
-    if (fragments_[i].alive) fragment_xf[i] = transform(fragments_[i].body);
-  for (std::size_t i = 0; i < boundary_count; ++i) boundary_xf[i] = transform(boundaries_[i]);
-  auto transformOf = [&](const BodyRef &ref) -> const box2d_reading::PreciseTransform & {
-    return ref.fragment >= 0 ? fragment_xf[ref.fragment] : boundary_xf[ref.boundary];
-  };
-  contacts_.clear();
-  for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext()) {
-    if (!contact->IsTouching() || !contact->IsEnabled()) continue;
+    return;
+  }
+  auto evaluate = [&](b2Contact *contact) {
+    if (!contact->IsTouching() || !contact->IsEnabled()) return;
     b2Manifold *manifold = contact->GetManifold();
     const b2Fixture *fixture_a = contact->GetFixtureA(), *fixture_b = contact->GetFixtureB();
     const BodyRef a = bodyRef(contact->GetFixtureA()), b = bodyRef(contact->GetFixtureB());
-    const box2d_reading::PreciseManifold precise =
-        box2d_reading::preciseManifold(*manifold, transformOf(a), fixture_a->GetShape()->m_radius,
-                                       transformOf(b), fixture_b->GetShape()->m_radius);
+    const box2d_reading::PreciseManifold precise = box2d_reading::preciseManifold(
+        *manifold, transformOf(a), *fixture_a->GetShape(), transformOf(b), *fixture_b->GetShape());
     for (int i = 0; i < manifold->pointCount; ++i) {
       b2ManifoldPoint &mp = manifold->points[i];
       ContactPoint point;
@@ -555,24 +612,67 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
       point.separation_m =
           s.toMetres(box2d_reading::trueSeparation(contact, 0.0f) + precise.separations[i]);
       point.tangent_force_N = s.toNewtons(mp.tangentImpulse / dt);
-      const Vec2 tangent(point.normal.y(), -point.normal.x());
-      const double normal_N = law.normal_N_per_m * std::max(0.0, -point.separation_m);
-      double tangent_N = point.tangent_force_N;
-      if (moved)
-        tangent_N -= law.shear_N_per_m *
-                     (displacement(b, point.point_m) - displacement(a, point.point_m)).dot(tangent);
-      const double cap = point.friction * normal_N;
-      tangent_N = std::clamp(tangent_N, -cap, cap);
-      point.normal_force_N = normal_N;
-      point.tangent_force_N = tangent_N;
-      mp.normalImpulse = float(s.toBox2dForce(normal_N) * dt);
-      mp.tangentImpulse = float(s.toBox2dForce(tangent_N) * dt);
-      const Vec2 on_b = normal_N * point.normal + tangent_N * tangent;
-      add(b, on_b, point.point_m);
-      add(a, -on_b, point.point_m);
+      load(point, mp);
       contacts_.push_back(point);
+      soft_points_.push_back(&mp);
+    }
+  };
+  contacts_.clear();
+  soft_points_.clear();
+  if (!moving) {
+    collideNow();
+    for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext())
+      evaluate(contact);
+    return;
+  }
+  localSoftContacts(*moving, evaluate);
+}
+
+void World::localSoftContacts(const MovingBodies &moving,
+                              const std::function<void(b2Contact *)> &evaluate) {
+  auto &manager = const_cast<b2ContactManager &>(world_->GetContactManager());
+  manager.FindNewContacts(); // pairs of proxies moved since: new contacts
+  // Region: the moving bodies and the bodies touching them, each once.
+  std::vector<char> fragment_in(fragments_.size(), 0), boundary_in(boundaries_.size(), 0);
+  std::vector<b2Body *> region;
+  auto isMoving = [&](const b2Body *body) {
+    const BodyRef ref = bodyRef(body);
+    return ref.fragment >= 0 ? moving.fragment[ref.fragment] != 0
+                             : moving.boundary[ref.boundary] != 0;
+  };
+  auto join = [&](b2Body *body) {
+    const BodyRef ref = bodyRef(body);
+    char &in = ref.fragment >= 0 ? fragment_in[ref.fragment] : boundary_in[ref.boundary];
+    if (!in) region.push_back(body);
+    in = 1;
+  };
+  auto inRegion = [&](const b2Body *body) {
+    const BodyRef ref = bodyRef(body);
+    return ref.fragment >= 0 ? fragment_in[ref.fragment] != 0 : boundary_in[ref.boundary] != 0;
+  };
+  // A contact touches two bodies; the one with the smaller tag handles it
+  // when both are in the set being walked.
+  auto tag = [](b2Body *body) { return body->GetUserData().pointer; };
+  std::vector<b2Body *> movers;
+  for (std::size_t i = 0; i < fragments_.size(); ++i)
+    if (fragments_[i].alive && moving.fragment[i]) movers.push_back(fragments_[i].body);
+  for (std::size_t i = 0; i < boundaries_.size(); ++i)
+    if (moving.boundary[i]) movers.push_back(boundaries_[i]);
+  // What Box2D's Collide does, for the contacts of moving bodies only (those
+  // between two resting bodies keep their manifolds).
+  for (b2Body *body : movers) {
+    join(body);
+    for (b2ContactEdge *edge = body->GetContactList(); edge; edge = edge->next) {
+      if (isMoving(edge->other) && tag(edge->other) < tag(body)) continue;
+      (edge->contact->*memberOf(ContactUpdate{}))(manager.m_contactListener);
     }
   }
+  for (b2Body *body : movers)
+    for (b2ContactEdge *edge = body->GetContactList(); edge; edge = edge->next)
+      if (edge->contact->IsTouching()) join(edge->other);
+  for (b2Body *body : region)
+    for (b2ContactEdge *edge = body->GetContactList(); edge; edge = edge->next)
+      if (!inRegion(edge->other) || tag(body) < tag(edge->other)) evaluate(edge->contact);
 }
 
 std::int64_t World::fixtureId(const b2Fixture *fixture) {
@@ -622,6 +722,7 @@ void World::hold(const std::vector<char> &held_fragment, const std::vector<char>
   // SetType destroys a body's contacts, and contacts between two held bodies
   // do not exist at all: their impulses are kept (held bodies do not move, so
   // they stay valid) and given back when Box2D recreates them.
+  soft_points_.clear();
   saveImpulses();
   bool changed = false, any_held = false;
   auto setType = [&](b2Body *body, bool held) {
@@ -692,6 +793,7 @@ WorldState World::state() const {
 }
 
 void World::restore(const WorldState &state) {
+  soft_points_.clear();
   def_ = state.def;
   particles_ = state.particles;
   fragments_ = state.fragments;

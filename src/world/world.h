@@ -8,6 +8,7 @@
 #include "units/scale.h"
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <tuple>
@@ -16,6 +17,8 @@
 
 class b2World;
 class b2Body;
+class b2Contact;
+struct b2ManifoldPoint;
 class b2Fixture;
 class b2Shape;
 class b2CircleShape;
@@ -139,6 +142,23 @@ struct BodyLoads {
   std::vector<int> boundary_points;
 };
 
+/// The bodies a local soft-contact pass moves, by fragment and boundary id.
+struct MovingBodies {
+  std::vector<char> fragment;
+  std::vector<char> boundary;
+};
+
+/// Where softContactLoads takes the contact geometry from.
+enum class ContactGeometry {
+  collide, ///< Box2D's collision at the current poses: exact
+  /// The last collide pass's points carried by the bodies' increments
+  /// (overlap changed by the relative motion along the normal, the normal
+  /// kept): a linearisation, exact to first order in the motion, at a tenth
+  /// of the cost. No contact starts or ends. A collide pass if the last pass
+  /// was not one with nothing in between.
+  carry
+};
+
 /// Position and angle of a fragment (particle frame -> world frame).
 struct Pose {
   Vec2 position_m;
@@ -196,7 +216,16 @@ public:
   /// if null), capped at friction x normal. The forces are stored as the
   /// points' impulses over one step, so contacts() reports them, checkpoints
   /// keep them and World::restore gives them back. Sums them per body.
-  void softContactLoads(const SoftContactLaw &law, const BodyIncrements *moved, BodyLoads &loads);
+  ///
+  /// With `moving`, only the manifolds of contacts that touch a moving body
+  /// are recomputed, and forces are summed over the contacts of the moving
+  /// bodies and of the bodies touching them: the loads of both are complete,
+  /// every other body's are 0, and contacts() holds only those contacts. The
+  /// cost then goes with the moving region, not the specimen; bodies not
+  /// moving must not have moved since the last full pass.
+  void softContactLoads(const SoftContactLaw &law, const BodyIncrements *moved, BodyLoads &loads,
+                        const MovingBodies *moving = nullptr,
+                        ContactGeometry geometry = ContactGeometry::collide);
   /// Largest distance from the centre of mass to the fragment's surface, m:
   /// the lever arm of its contact forces.
   double fragmentBoundingRadius_m(int fragment) const;
@@ -253,6 +282,9 @@ private:
   /// Mass, centre and inertia of every cell of the fragment (not only those with fixtures).
   void applyFragmentMass(int fragment, b2Body *body) const;
   void collideNow();
+  /// softContactLoads over the region of `moving` (see there).
+  void localSoftContacts(const MovingBodies &moving,
+                         const std::function<void(b2Contact *)> &evaluate);
   /// Every manifold point's impulses into the map (by fixture ids and feature).
   void saveImpulses();
   /// The map's impulses into the manifold points it has.
@@ -271,6 +303,10 @@ private:
   std::vector<double> boundary_mass_kg_;
   b2Body *anchor_ = nullptr; ///< static body the force-controlled boundaries slide on
   std::vector<ContactPoint> contacts_;
+  /// Box2D's manifold point of each of contacts_, while they are the last
+  /// soft-contact pass's and nothing has touched Box2D's contacts since
+  /// (ContactGeometry::carry); else empty.
+  std::vector<b2ManifoldPoint *> soft_points_;
   /// Warm-start impulses of contacts that hold() or restore() destroyed, by
   /// fixture ids (lower first) and feature.
   using ImpulseKey = std::tuple<std::int64_t, std::int64_t, std::uint32_t>;
