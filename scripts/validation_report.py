@@ -50,7 +50,7 @@ FACTORS = [
     ("box2d", "`contact.bond_load=box2d`", {**FAST, "contact.bond_load": "box2d"}),
     ("closed_shear", "`crack.closed=shear`", {**FAST, "crack.closed": "shear"}),
     ("closed_shear_friction", "`crack.closed=shear_friction`", {**FAST, "crack.closed": "shear_friction"}),
-    ("reference", "`numerics.profile=reference` (tolerances / 10, averaged force, motion 1e-3)", {"numerics.profile": "reference"}),
+    ("reference", "`numerics.profile=box2d_reference` (tolerances / 10, averaged force, motion 1e-3)", {"numerics.profile": "box2d_reference"}),
     ("quasi_static", "`numerics.profile=quasi_static`, `contact.bond_load=soft` (soft contacts in static equilibrium, README \"Soft contacts\")",
      {"numerics.profile": "quasi_static", "contact.bond_load": "soft"}),
 ]

@@ -294,7 +294,8 @@ TEST(Analyze, TruncatedTablesAndUnknownOptionsAreRefused) {
   const fs::path run = base / "run";
   ASSERT_EQ(runCliCapture("run " + smallScenario() + " --out " + run.string() +
                           " --set sample.width_m=0.035 --set sample.height_m=0.035"
-                          " --set test.end_time_s=1e3 --set output.vtk=false --quiet")
+                          " --set test.end_time_s=1e3 --set output.vtk=false --quiet"
+                          " --set numerics.profile=box2d") // rigid: more rows by 1e3 s
                 .status,
             0);
   ASSERT_EQ(runCliCapture("analyze " + run.string()).status, 0);
@@ -374,7 +375,10 @@ TEST(NumericalTrouble, TheEventCapHoldsExactlyAndIsReported) {
   const CliOutcome r = runCliCapture("run " + smallScenario() + " --out " + run.string() +
                                      " --set sample.width_m=0.035 --set sample.height_m=0.035"
                                      " --set test.stress_Pa=1e7 --set test.max_events=5"
-                                     " --set output.vtk=false --quiet");
+                                     " --set output.vtk=false --quiet"
+                                     // Soft contacts at 10 MPa overlap past their range
+                                     // (HighStress): rigid ones reach the cap.
+                                     " --set numerics.profile=box2d");
   ASSERT_EQ(r.status, 0) << r.stderr_text;
   const std::string events = slurpFile(run / "events.csv");
   EXPECT_EQ(std::count(events.begin(), events.end(), '\n'), 1 + 5);

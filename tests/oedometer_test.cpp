@@ -35,36 +35,46 @@ double pieceArea(const std::vector<FragmentRecord> &fragments) {
 } // namespace
 
 TEST(Oedometer, TinySpecimenRunsWithPhysicalInvariants) {
-  const OedometerDef def = tinySpecimen();
-  const OedometerResult r = runOedometer(def, 3);
-  ASSERT_GT(r.particles, 10);
-  ASSERT_FALSE(r.creep.empty());
-  EXPECT_GT(r.failures.size(), 0u);
-  // Solid area is conserved through every split (relative 1e-12).
-  EXPECT_NEAR(pieceArea(r.fragments_final), r.solid_area_m2, 1e-12 * r.solid_area_m2);
-  EXPECT_NEAR(pieceArea(r.fragments_prepared), r.solid_area_m2, 1e-12 * r.solid_area_m2);
-  const double r_min = cellRadiusForDiameter_m(0.005);
-  for (std::size_t i = 0; i < r.creep.size(); ++i) {
-    const CreepRow &row = r.creep[i];
-    if (i > 0) {
-      // Creep time never runs backwards.
-      EXPECT_GE(row.time_s, r.creep[i - 1].time_s);
-      // Rigid fragments rearranging may dilate a little, never much: 2e-3.
-      EXPECT_GT(row.rigid_strain, r.creep[i - 1].rigid_strain - 2e-3) << i;
+  for (const std::string profile : {"default", "box2d"}) {
+    SCOPED_TRACE(profile);
+    const OedometerDef def = tinySpecimen({"numerics.profile=" + profile});
+    const OedometerResult r = runOedometer(def, 3);
+    ASSERT_GT(r.particles, 10);
+    ASSERT_FALSE(r.creep.empty());
+    EXPECT_GT(r.failures.size(), 0u);
+    // Solid area is conserved through every split (relative 1e-12).
+    EXPECT_NEAR(pieceArea(r.fragments_final), r.solid_area_m2, 1e-12 * r.solid_area_m2);
+    EXPECT_NEAR(pieceArea(r.fragments_prepared), r.solid_area_m2, 1e-12 * r.solid_area_m2);
+    const double r_min = cellRadiusForDiameter_m(0.005);
+    for (std::size_t i = 0; i < r.creep.size(); ++i) {
+      const CreepRow &row = r.creep[i];
+      if (i > 0) {
+        // Creep time never runs backwards.
+        EXPECT_GE(row.time_s, r.creep[i - 1].time_s);
+        // Rigid fragments rearranging may dilate a little, never much: 2e-3.
+        EXPECT_GT(row.rigid_strain, r.creep[i - 1].rigid_strain - 2e-3) << i;
+      }
+      // Rigid contacts: overlaps stay at Box2D's slop, far below a cell, 5 % of
+      // the smallest cell radius. Soft ones: a particle carries about stress x D
+      // (D up to 10 mm), a force chain up to a few times that, on one contact
+      // spring: at most 4 stress D_max / kn (0.23 r_min at 1.14 MPa, kn 7e8 N/m).
+      const double overlap_limit_m = profile == "box2d"
+                                         ? 0.05 * r_min
+                                         : 4.0 * def.stress_Pa * 0.01 / def.contact.normal_N_per_m;
+      EXPECT_LT(row.max_overlap_m, overlap_limit_m) << i;
+      // The servo holds the stress at each equilibrium within the force tolerance
+      // (10x for the rows where the step cap stopped the equilibrium first).
+      EXPECT_NEAR(row.platen_stress_Pa, def.stress_Pa,
+                  10 * def.relax.force_tolerance * def.stress_Pa)
+          << i;
     }
-    // Overlaps stay at Box2D's slop, far below a cell: 5 % of the smallest cell radius.
-    EXPECT_LT(row.max_overlap_m, 0.05 * r_min) << i;
-    // The servo holds the stress at each equilibrium within the force tolerance
-    // (10x for the rows where the step cap stopped the equilibrium first).
-    EXPECT_NEAR(row.platen_stress_Pa, def.stress_Pa, 10 * def.relax.force_tolerance * def.stress_Pa)
-        << i;
-  }
-  // Failures: K_e reached K_c, and every subcritical one after some creep time.
-  for (const FailureRow &f : r.failures) {
-    EXPECT_GE(f.ke_over_kc, 1.0 - 1e-6);
-    EXPECT_GE(f.half_length_m, f.drawn_half_length_m);
-    if (f.kind == "subcritical") {
-      EXPECT_GT(f.time_s, 0.0);
+    // Failures: K_e reached K_c, and every subcritical one after some creep time.
+    for (const FailureRow &f : r.failures) {
+      EXPECT_GE(f.ke_over_kc, 1.0 - 1e-6);
+      EXPECT_GE(f.half_length_m, f.drawn_half_length_m);
+      if (f.kind == "subcritical") {
+        EXPECT_GT(f.time_s, 0.0);
+      }
     }
   }
 }
@@ -167,7 +177,7 @@ TEST(BondLoads, MinEnergyDoesNotDependOnBox2dForcesAndScalesWithStress) {
   // forces or zero): the top 1 % of K_e agree within 1 % bond by bond.
   // Doubling the stress doubles them, up to gravity and the small
   // rearrangement between the two equilibria (10 %).
-  const OedometerDef def = tinySpecimen();
+  const OedometerDef def = tinySpecimen({"numerics.profile=box2d"}); // Box2D's forces
   const std::vector<BondLoadProbe> probes = probeBondLoads(
       def, 3, {0.5e6, 1.0e6}, {BondLoadModel::box2d, BondLoadModel::min_energy}, true);
   ASSERT_EQ(probes.size(), 6u);

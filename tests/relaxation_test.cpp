@@ -187,7 +187,7 @@ TEST_P(HighStress, SpecimenStaysPhysical) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Relaxation, HighStress,
-                         testing::Values(HighStressCase{"default", 8e6, 0.05},
+                         testing::Values(HighStressCase{"box2d", 8e6, 0.05},
                                          HighStressCase{"admissible", 8e6, 0.05},
                                          HighStressCase{"fast", 8e6, 0.05},
                                          HighStressCase{"quasi_static", 3e6, 0.5}),

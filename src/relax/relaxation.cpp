@@ -8,6 +8,7 @@
 namespace rc {
 
 bool parseRelaxProfile(std::string_view text, RelaxProfile &out) {
+  if (text == "default") text = toString(RelaxProfile::quasi_static);
   for (RelaxProfile profile :
        {RelaxProfile::whole, RelaxProfile::admissible, RelaxProfile::reference, RelaxProfile::fast,
         RelaxProfile::quasi_static})
@@ -23,15 +24,15 @@ const char *toString(RelaxProfile profile) {
   case RelaxProfile::admissible:
     return "admissible";
   case RelaxProfile::reference:
-    return "reference";
+    return "box2d_reference";
   case RelaxProfile::fast:
     return "fast";
-  case RelaxProfile::quasi_static:
-    return "quasi_static";
   case RelaxProfile::whole:
+    return "box2d";
+  case RelaxProfile::quasi_static:
     break;
   }
-  return "default";
+  return "quasi_static";
 }
 
 RelaxDef referenceOf(RelaxDef def) {

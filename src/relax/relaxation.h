@@ -1,27 +1,25 @@
 // Bringing a packing back to rest after a change (loading, a split): the
 // strategies a creep loop chooses from, behind one interface.
 //
-// Fragments and contacts are rigid, so a state is an equilibrium when
-// admissible contact forces exist: every body balanced under its loads with
-// no tension and within the friction cone. The minimum-energy solve
-// (contact/min_energy.h) answers that question at a geometry without moving
-// anything, and names the bodies it cannot balance. The default profile
-// settles the whole specimen under the paper's criterion after every change.
-// The admissible profile skips the settle where a split leaves every
-// load-bearing body balanced, and can first relax only the neighbourhood of
-// the unbalanced bodies with everything else held in place, growing it,
-// confirmed by the same check over the whole specimen. Box2D still moves a
+// The default profile, quasi_static, makes the contacts springs (the paper's
+// kn, ks) and brings the packing to a true static equilibrium by minimisation
+// (quasi_static.h); Box2D only deposits the specimen. Box2D's own settles
+// rest polygon contacts 15 um apart, so they push every split's pieces apart,
+// which soft contacts do not (README "Soft contacts"). Its reference is the
+// same with tolerance / 10 and a collision every iteration (referenceOf).
+//
+// The Box2D profiles keep fragments and contacts rigid: a state is an
+// equilibrium when admissible contact forces exist, every body balanced
+// under its loads with no tension and within the friction cone. The
+// minimum-energy solve (contact/min_energy.h) answers that question at a
+// geometry without moving anything, and names the bodies it cannot balance.
+// box2d settles the whole specimen under the paper's criterion after every
+// change; box2d_reference is it with tight tolerances. admissible skips the
+// settle where a split leaves every load-bearing body balanced, and can first
+// relax only the neighbourhood of the unbalanced bodies; Box2D still moves a
 // skipped state by micrometres when it settles it, which changes the top 1 %
-// bond loads by a few percent (bench/, README "Speed and accuracy"), so the
-// admissible profile is an option, not the default. The reference profile is
-// the default with tight tolerances: the baseline both are measured against.
-// The fast profile is the paper's criterion alone (the strain increment),
-// tested twice as often: about 4 times fewer steps than the default, the same
-// creep strain and lambda_t, but more failures in the ensemble (README).
-// The quasi_static profile replaces Box2D's rigid contacts after deposition by
-// soft ones brought to a true static equilibrium (quasi_static.h): Box2D
-// rests polygon contacts 15 um apart, so its settles push every split's
-// pieces apart, which soft contacts do not (README "Soft contacts").
+// bond loads by a few percent (README "Speed and accuracy"). fast is the
+// paper's criterion alone (the strain increment), tested twice as often.
 #pragma once
 
 #include "contact/world_contacts.h"
@@ -37,12 +35,14 @@
 namespace rc {
 
 enum class RelaxProfile {
-  whole,       ///< "default": the whole specimen after every change, the paper's criterion
+  whole,       ///< "box2d": Box2D settles the whole specimen after every change, the paper's criterion
   admissible,  ///< "admissible": no settle where admissible, else neighbourhoods or whole
-  reference,   ///< "reference": as default with tight tolerances (the scene sets them)
+  reference,   ///< "box2d_reference": as box2d with tight tolerances (the scene sets them)
   fast,        ///< "fast": the strain increment only, checked every check_every / 2 steps
-  quasi_static ///< "quasi_static": soft contacts brought to static equilibrium (quasi_static.h)
+  quasi_static ///< "quasi_static" or "default": soft contacts in static equilibrium (quasi_static.h)
 };
+/// A profile by name; "default" is quasi_static ("reference", its reference
+/// settings, is for the scene to make with referenceOf).
 bool parseRelaxProfile(std::string_view text, RelaxProfile &out);
 const char *toString(RelaxProfile profile);
 

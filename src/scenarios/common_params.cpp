@@ -51,8 +51,8 @@ CrackParams crackParamsFrom(const ParamSet &p) {
 }
 
 std::vector<ParamSpec> stiffnessParamSpecs(const BondStiffness &bond,
-                                           const ContactStiffness &contact, BondLoadModel bond_load,
-                                           bool fragment_compliance) {
+                                           const ContactStiffness &contact,
+                                           const std::string &bond_load, bool fragment_compliance) {
   return {
       numberParam("bond.kn_N_per_m", "N/m", "bond normal stiffness", bond.normal_N_per_m, 1.0,
                   1e15),
@@ -63,8 +63,9 @@ std::vector<ParamSpec> stiffnessParamSpecs(const BondStiffness &bond,
                   1.0, 1e15),
       choiceParam("contact.bond_load",
                   "contact forces that load the bonds (soft: those of the quasi_static "
-                  "profile's soft contacts, oedometer only)",
-                  toString(bond_load), {"box2d", "pair_split", "min_energy", "soft"}),
+                  "profiles' soft contacts, oedometer only; auto: soft with those profiles, "
+                  "min_energy otherwise)",
+                  bond_load, {"auto", "box2d", "pair_split", "min_energy", "soft"}),
       flagParam("contact.fragment_compliance",
                 "min_energy: add each fragment's bond-network compliance", fragment_compliance),
   };
@@ -76,9 +77,11 @@ BondStiffness bondStiffnessFrom(const ParamSet &p) {
 ContactStiffness contactStiffnessFrom(const ParamSet &p) {
   return {p.number("contact.kn_N_per_m"), p.number("contact.ks_N_per_m")};
 }
-BondLoadModel bondLoadFrom(const ParamSet &p) {
+BondLoadModel bondLoadFrom(const ParamSet &p, bool soft_contacts) {
+  const std::string text = p.text("contact.bond_load");
+  if (text == "auto") return soft_contacts ? BondLoadModel::soft : BondLoadModel::min_energy;
   BondLoadModel model = BondLoadModel::min_energy;
-  parseBondLoadModel(p.text("contact.bond_load"), model);
+  parseBondLoadModel(text, model);
   return model;
 }
 

@@ -18,12 +18,15 @@ CrackParams crackParamsFrom(const ParamSet &params);
 
 /// "bond.kn_N_per_m", "bond.ks_N_per_m", "contact.kn_N_per_m", "contact.ks_N_per_m",
 /// "contact.bond_load", "contact.fragment_compliance".
+/// `bond_load` is the default of "contact.bond_load": a model's name or "auto".
 std::vector<ParamSpec> stiffnessParamSpecs(const BondStiffness &bond,
-                                           const ContactStiffness &contact, BondLoadModel bond_load,
-                                           bool fragment_compliance);
+                                           const ContactStiffness &contact,
+                                           const std::string &bond_load, bool fragment_compliance);
 BondStiffness bondStiffnessFrom(const ParamSet &params);
 ContactStiffness contactStiffnessFrom(const ParamSet &params);
-BondLoadModel bondLoadFrom(const ParamSet &params);
+/// "contact.bond_load"; "auto" is `soft` where the contacts are soft (the
+/// quasi_static profiles), min_energy otherwise.
+BondLoadModel bondLoadFrom(const ParamSet &params, bool soft_contacts);
 
 /// A path from a scenario file: relative paths are relative to the file's folder.
 std::string resolveScenarioPath(const std::string &scenario_file, const std::string &path);

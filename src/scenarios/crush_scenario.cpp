@@ -81,7 +81,7 @@ std::vector<ParamSpec> crushParams() {
   for (const auto &block :
        {crackParamSpecs(d.crack),
         stiffnessParamSpecs(d.bond, {d.contact_normal_N_per_m, d.contact_shear_N_per_m},
-                            d.bond_load, d.fragment_compliance)})
+                            toString(d.bond_load), d.fragment_compliance)})
     specs.insert(specs.end(), block.begin(), block.end());
   return specs;
 }
@@ -385,7 +385,7 @@ CrushTestDef crushTestDef(const ParamSet &p) {
   d.contact_normal_N_per_m = contact.normal_N_per_m;
   d.contact_shear_N_per_m = contact.shear_N_per_m;
   d.friction = p.number("contact.friction");
-  d.bond_load = bondLoadFrom(p);
+  d.bond_load = bondLoadFrom(p, false);
   if (d.bond_load == BondLoadModel::soft)
     throw ScenarioError("key 'contact.bond_load' = soft: the forces of soft contacts in static "
                         "equilibrium, which only an oedometer run's quasi_static profile has "

@@ -63,7 +63,7 @@ struct OedometerDef {
   double friction = 0.7;             ///< fragment-fragment, during the test
   double preparation_friction = 0.7; ///< while depositing; 0.7 packs the default to n = 0.27
   double wall_friction = 0.0;        ///< walls and platens
-  BondLoadModel bond_load = BondLoadModel::min_energy;
+  BondLoadModel bond_load = BondLoadModel::soft; ///< soft needs the quasi_static profile
   bool fragment_compliance = false; ///< min_energy: elastic fragments (costlier)
   /// Add the platen's elastic displacement (Clapeyron over the contact and
   /// bond springs) to axial_strain. It is reported as CreepRow::elastic_strain
@@ -85,7 +85,8 @@ struct OedometerDef {
   double step_ratio = 0.002;                   ///< a dt^2 / r_min at the creep stress
   double damping_per_step = 0.05;              ///< velocity lost per step, at the test stresses
   double preparation_damping_per_step = 0.002; ///< while depositing: light, or particles float down
-  RelaxDef relax; ///< equilibrium criteria and strategy (profile); scene fields set by the run
+  /// Equilibrium criteria and strategy (profile); scene fields set by the run.
+  RelaxDef relax{RelaxProfile::quasi_static};
   /// Bench: after every failure's relaxation, settle on with the reference
   /// criteria and record what still changes (OedometerResult::defects).
   bool probe_defect = false;

@@ -124,16 +124,19 @@ std::vector<ParamSpec> oedometerParams() {
       numberParam("numerics.damping_per_step", "", "velocity lost per step", d.damping_per_step,
                   0.0, 0.9),
       choiceParam("numerics.profile",
-                  "default: the whole specimen settles after every failure (the paper's "
-                  "strain criterion and the platen force); fast: the strain criterion alone, "
-                  "tested every check_every / 2 steps (about 4x fewer steps; same creep strain "
-                  "and lambda_t, more failures than the reference: README); admissible: no "
-                  "settle where the min-energy solve balances every load-bearing body, else as "
-                  "default; reference: as default with tolerances / 10, the platen force "
-                  "averaged, bodies at rest, step cap x 5; quasi_static: soft contacts (kn, "
-                  "ks) brought to static equilibrium by minimisation (FIRE) after every "
-                  "failure, Box2D only for deposition and loading",
-                  "default", {"default", "fast", "admissible", "reference", "quasi_static"}),
+                  "default (= quasi_static): soft contacts (kn, ks) brought to static "
+                  "equilibrium by minimisation (FIRE) for loading and after every failure, "
+                  "Box2D only for deposition; reference: the same with quasi_static_tolerance "
+                  "/ 10 and a collision pass every iteration; box2d: Box2D's rigid contacts, "
+                  "the whole specimen settled after every failure (the paper's strain "
+                  "criterion and the platen force); box2d_reference: box2d with tolerances / "
+                  "10, the platen force averaged, bodies at rest, step cap x 5; fast: box2d "
+                  "with the strain criterion alone, tested every check_every / 2 steps; "
+                  "admissible: box2d without a settle where the min-energy solve balances "
+                  "every load-bearing body (README \"Speed and accuracy\")",
+                  "default",
+                  {"default", "reference", "quasi_static", "box2d", "box2d_reference", "fast",
+                   "admissible"}),
       numberParam("numerics.quasi_static_tolerance", "",
                   "quasi_static profile: a load-bearing body is balanced when its net force is "
                   "below this share of what it carries (at least stress x its diameter)",
@@ -197,7 +200,7 @@ std::vector<ParamSpec> oedometerParams() {
   };
   for (const auto &block :
        {crackParamSpecs(d.crack),
-        stiffnessParamSpecs(d.bond, d.contact, d.bond_load, d.fragment_compliance)})
+        stiffnessParamSpecs(d.bond, d.contact, "auto", d.fragment_compliance)})
     specs.insert(specs.end(), block.begin(), block.end());
   return specs;
 }
@@ -239,7 +242,6 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   d.wall_friction = p.number("contact.wall_friction");
   d.bond = bondStiffnessFrom(p);
   d.contact = contactStiffnessFrom(p);
-  d.bond_load = bondLoadFrom(p);
   d.fragment_compliance = p.flag("contact.fragment_compliance");
   d.elastic_strain = p.flag("test.elastic_strain");
   d.crack = crackParamsFrom(p);
@@ -253,7 +255,9 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   d.damping_per_step = p.number("numerics.damping_per_step");
   d.preparation_damping_per_step = p.number("numerics.preparation_damping_per_step");
   RelaxDef &relax = d.relax;
-  parseRelaxProfile(p.text("numerics.profile"), relax.profile);
+  const bool reference = p.text("numerics.profile") == "reference";
+  parseRelaxProfile(reference ? "default" : p.text("numerics.profile"), relax.profile);
+  d.bond_load = bondLoadFrom(p, relax.profile == RelaxProfile::quasi_static);
   relax.strain_tolerance = p.number("numerics.strain_tolerance");
   relax.force_tolerance = p.number("numerics.force_tolerance");
   relax.motion_tolerance = p.number("numerics.motion_tolerance");
@@ -267,11 +271,12 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   relax.neighbourhood_diameters = p.number("numerics.neighbourhood_diameters");
   relax.max_rounds = int(p.integer("numerics.neighbourhood_rounds"));
   d.probe_defect = p.flag("numerics.defect_probe");
-  if (relax.profile == RelaxProfile::reference) relax = referenceOf(relax);
+  if (reference || relax.profile == RelaxProfile::reference) relax = referenceOf(relax);
   if (d.bond_load == BondLoadModel::soft && relax.profile != RelaxProfile::quasi_static)
-    throw ScenarioError("key 'contact.bond_load' = soft needs numerics.profile = quasi_static "
-                        "(soft contacts in static equilibrium); Box2D's rigid contacts have "
-                        "none (expected box2d, pair_split or min_energy)");
+    throw ScenarioError("key 'contact.bond_load' = soft needs numerics.profile = default, "
+                        "reference or quasi_static (soft contacts in static equilibrium); "
+                        "Box2D's rigid contacts have none (expected auto, box2d, pair_split or "
+                        "min_energy)");
   d.velocity_iterations = int(p.integer("numerics.velocity_iterations"));
   d.position_iterations = int(p.integer("numerics.position_iterations"));
   checkSpecimenPlausible(d, grading_file, p.integer("sample.max_cells"));
