@@ -124,14 +124,23 @@ void Relaxer::checkStable() const {
       throw UnstableError(fmt::format("fragment {} left the box: centre ({:.6g}, {:.6g}) m", id,
                                       centre.x(), centre.y()));
   }
-  for (const ContactPoint &c : world_.contacts())
-    if (!std::isfinite(c.normal_force_N) ||
-        -c.separation_m > def_.max_overlap_ratio * def_.reference_length_m)
+  // A contact is out of range once it overlaps the smaller of its cells by a
+  // share of that cell's radius (a large particle's cells are larger).
+  auto cellRadius_m = [&](const BodyRef &ref) {
+    return ref.fragment >= 0
+               ? world_.particle(world_.fragments()[ref.fragment].particle).geometry.cell_radius_m
+               : 1e300;
+  };
+  for (const ContactPoint &c : world_.contacts()) {
+    const double limit_m =
+        def_.max_overlap_ratio *
+        std::max(def_.reference_length_m, std::min(cellRadius_m(c.a), cellRadius_m(c.b)));
+    if (!std::isfinite(c.normal_force_N) || -c.separation_m > limit_m)
       throw UnstableError(fmt::format(
           "contact at ({:.6g}, {:.6g}) m overlaps by {:.3g} m (limit {:.3g} m) or has a "
           "non-finite force",
-          c.point_m.x(), c.point_m.y(), -c.separation_m,
-          def_.max_overlap_ratio * def_.reference_length_m));
+          c.point_m.x(), c.point_m.y(), -c.separation_m, limit_m));
+  }
 }
 
 RelaxReport Relaxer::settleAll(const std::function<bool()> &stop) {

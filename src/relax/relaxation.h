@@ -93,7 +93,8 @@ struct RelaxDef {
   ContactStiffness stiffness;            ///< of the min-energy solve
   /// Where every fragment centre must stay (the box of the scene); outside,
   /// or a non-finite pose, or an overlap beyond max_overlap_ratio x the
-  /// reference length, and the relaxation throws UnstableError.
+  /// radius of the contact's smaller cell (at least the reference length),
+  /// and the relaxation throws UnstableError.
   Vec2 container_min_m = Vec2::Constant(-1e300);
   Vec2 container_max_m = Vec2::Constant(1e300);
   double max_overlap_ratio = 0.5;

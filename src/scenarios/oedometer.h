@@ -64,7 +64,7 @@ struct OedometerDef {
   double preparation_friction = 0.7; ///< while depositing; 0.7 packs the default to n = 0.27
   double wall_friction = 0.0;        ///< walls and platens
   BondLoadModel bond_load = BondLoadModel::soft; ///< soft needs the quasi_static profile
-  bool fragment_compliance = false; ///< min_energy: elastic fragments (costlier)
+  bool fragment_compliance = false;              ///< min_energy: elastic fragments (costlier)
   /// Add the platen's elastic displacement (Clapeyron over the contact and
   /// bond springs) to axial_strain. It is reported as CreepRow::elastic_strain
   /// either way; off by default because on the small specimen it falls during
@@ -86,7 +86,11 @@ struct OedometerDef {
   double damping_per_step = 0.05;              ///< velocity lost per step, at the test stresses
   double preparation_damping_per_step = 0.002; ///< while depositing: light, or particles float down
   /// Equilibrium criteria and strategy (profile); scene fields set by the run.
-  RelaxDef relax{RelaxProfile::quasi_static};
+  RelaxDef relax = [] {
+    RelaxDef soft_contacts;
+    soft_contacts.profile = RelaxProfile::quasi_static;
+    return soft_contacts;
+  }();
   /// Bench: after every failure's relaxation, settle on with the reference
   /// criteria and record what still changes (OedometerResult::defects).
   bool probe_defect = false;

@@ -123,20 +123,21 @@ std::vector<ParamSpec> oedometerParams() {
                   0.9),
       numberParam("numerics.damping_per_step", "", "velocity lost per step", d.damping_per_step,
                   0.0, 0.9),
-      choiceParam("numerics.profile",
-                  "default (= quasi_static): soft contacts (kn, ks) brought to static "
-                  "equilibrium by minimisation (FIRE) for loading and after every failure, "
-                  "Box2D only for deposition; reference: the same with quasi_static_tolerance "
-                  "/ 10 and a collision pass every iteration; box2d: Box2D's rigid contacts, "
-                  "the whole specimen settled after every failure (the paper's strain "
-                  "criterion and the platen force); box2d_reference: box2d with tolerances / "
-                  "10, the platen force averaged, bodies at rest, step cap x 5; fast: box2d "
-                  "with the strain criterion alone, tested every check_every / 2 steps; "
-                  "admissible: box2d without a settle where the min-energy solve balances "
-                  "every load-bearing body (README \"Speed and accuracy\")",
-                  "default",
-                  {"default", "reference", "quasi_static", "box2d", "box2d_reference", "fast",
-                   "admissible"}),
+      choiceParam(
+          "numerics.profile",
+          "default (= quasi_static): soft contacts (kn, ks) brought to static "
+          "equilibrium by minimisation (FIRE) after loading and after every failure, "
+          "Box2D for deposition and loading; reference: the same with quasi_static_tolerance "
+          "/ 10 and a collision pass every iteration; box2d: Box2D's rigid contacts, "
+          "the whole specimen settled after every failure (the paper's strain "
+          "criterion and the platen force); box2d_reference: box2d with tolerances / "
+          "10, the platen force averaged, bodies at rest, step cap x 5; fast: box2d "
+          "with the strain criterion alone, tested every check_every / 2 steps; "
+          "admissible: box2d without a settle where the min-energy solve balances "
+          "every load-bearing body (README \"Speed and accuracy\")",
+          "default",
+          {"default", "reference", "quasi_static", "box2d", "box2d_reference", "fast",
+           "admissible"}),
       numberParam("numerics.quasi_static_tolerance", "",
                   "quasi_static profile: a load-bearing body is balanced when its net force is "
                   "below this share of what it carries (at least stress x its diameter)",
@@ -198,9 +199,8 @@ std::vector<ParamSpec> oedometerParams() {
       integerParam("numerics.position_iterations", "Box2D position iterations",
                    d.position_iterations, 1, 10000),
   };
-  for (const auto &block :
-       {crackParamSpecs(d.crack),
-        stiffnessParamSpecs(d.bond, d.contact, "auto", d.fragment_compliance)})
+  for (const auto &block : {crackParamSpecs(d.crack),
+                            stiffnessParamSpecs(d.bond, d.contact, "auto", d.fragment_compliance)})
     specs.insert(specs.end(), block.begin(), block.end());
   return specs;
 }
