@@ -210,7 +210,6 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
     world.softContactLoads(def.law, &moved, loads, def.local ? &moving : nullptr,
                            collide ? ContactGeometry::collide : ContactGeometry::carry);
     exact = collide;
-    report.collisions += collide;
     if (collide) {
       travel_m = 0.0;
       movers_at_collision = movers.size();

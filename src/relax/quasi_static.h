@@ -33,7 +33,8 @@ struct QuasiStaticDef {
   /// what it carries (sum of |contact force|, at least stress x its particle
   /// diameter), its moment below that times its bounding radius, and the
   /// platen's below this share of its load. Overlaps are read in double
-  /// precision: from Box2D's float positions the floor was about 1e-3.
+  /// precision: from Box2D's float positions and clip points the floor was
+  /// about 1e-3 (box2d_reading::preciseManifold).
   double force_tolerance = 1e-3;
   double stress_Pa = 1e6; ///< sets the force scale of lightly loaded bodies
   long max_iterations = 20000;
@@ -48,7 +49,8 @@ struct QuasiStaticDef {
   /// Move only the bodies out of balance, and those their motion puts out of
   /// balance, instead of every body: the cost of a relaxation then goes with
   /// the region a change disturbs. Converged when a pass over every contact
-  /// finds every body balanced, as the global minimisation is.
+  /// finds every body balanced, as the global minimisation is. At tolerance
+  /// 1e-3 on the 200 mm specimen the region is most of it (README).
   bool local = false;
 };
 
@@ -66,7 +68,6 @@ struct QuasiStaticReport {
   int moved_fragments = 0;  ///< fragments that moved at all
   int region_fragments = 0; ///< fragments FIRE moved (local: the region it grew to)
   int full_passes = 0;      ///< local: passes over every contact that confirmed the balance
-  long collisions = 0;      ///< iterations that ran Box2D's collision (the rest carried)
 };
 
 /// Moves the alive fragments and the platen to the soft-contact equilibrium
