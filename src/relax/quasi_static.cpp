@@ -114,17 +114,16 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
   for (;;) {
     if (report.iterations % def.check_every == 0) {
       double worst = worstResidual();
-      if (worst <= 1.0 && !exact) {
-        world.softContactLoads(def.law, nullptr, loads, def.local ? &moving : nullptr);
+      // A balance found on carried geometry, or by a local pass that saw only
+      // its region, is confirmed by a collision pass over every contact.
+      if (worst <= 1.0 && (!exact || (def.local && report.iterations > 0))) {
+        world.softContactLoads(def.law, nullptr, loads);
         exact = true;
         travel_m = 0.0;
-        worst = worstResidual();
-      }
-      // A local pass saw only its region: confirm over every contact.
-      if (worst <= 1.0 && def.local && report.iterations > 0) {
-        world.softContactLoads(def.law, nullptr, loads);
-        ++report.full_passes;
-        admitUnbalanced();
+        if (def.local) {
+          ++report.full_passes;
+          admitUnbalanced();
+        }
         worst = worstResidual();
       }
       report.worst_residual = worst;

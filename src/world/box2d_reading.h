@@ -63,30 +63,42 @@ struct PreciseManifold {
   Eigen::Vector2d points[b2_maxManifoldPoints];
   double separations[b2_maxManifoldPoints] = {};
 };
-/// A clip point (incident frame) moved onto the incident polygon's edge that
-/// faces the reference normal (incident frame), as b2CollidePolygons chose it.
-inline Eigen::Vector2d onIncidentEdge(const b2Shape &incident, const Eigen::Vector2d &normal,
-                                      const b2Vec2 &point) {
-  if (incident.GetType() != b2Shape::e_polygon) return {point.x, point.y};
+/// The incident polygon's edge that faces the reference normal (incident
+/// frame), as b2CollidePolygons chose it: the edge its clip points lie on.
+struct IncidentEdge {
+  bool polygon = false; ///< false: a circle, whose manifold point is its exact centre
+  Eigen::Vector2d from = Eigen::Vector2d::Zero(), to = Eigen::Vector2d::Zero();
+};
+inline IncidentEdge incidentEdge(const b2Shape &incident, const Eigen::Vector2d &normal) {
+  IncidentEdge edge;
+  if (incident.GetType() != b2Shape::e_polygon) return edge;
   const auto &polygon = static_cast<const b2PolygonShape &>(incident);
-  int edge = 0;
+  int index = 0;
   double most_opposed = 1e300;
   for (int i = 0; i < polygon.m_count; ++i) {
     const double d = normal.x() * polygon.m_normals[i].x + normal.y() * polygon.m_normals[i].y;
     if (d < most_opposed) {
       most_opposed = d;
-      edge = i;
+      index = i;
     }
   }
-  const b2Vec2 &v1 = polygon.m_vertices[edge],
-               &v2 = polygon.m_vertices[edge + 1 < polygon.m_count ? edge + 1 : 0];
-  const double ex = double(v2.x) - v1.x, ey = double(v2.y) - v1.y;
+  const b2Vec2 &v1 = polygon.m_vertices[index],
+               &v2 = polygon.m_vertices[index + 1 < polygon.m_count ? index + 1 : 0];
+  edge.polygon = true;
+  edge.from = Eigen::Vector2d(v1.x, v1.y);
+  edge.to = Eigen::Vector2d(v2.x, v2.y);
+  return edge;
+}
+/// A clip point (incident frame) moved onto its incident edge.
+inline Eigen::Vector2d onIncidentEdge(const IncidentEdge &edge, const b2Vec2 &point) {
+  const Eigen::Vector2d p(point.x, point.y);
+  if (!edge.polygon) return p;
+  const double ex = edge.to.x() - edge.from.x(), ey = edge.to.y() - edge.from.y();
   const double t =
-      ((double(point.x) - v1.x) * ex + (double(point.y) - v1.y) * ey) / (ex * ex + ey * ey);
-  const Eigen::Vector2d on_edge(v1.x + t * ex, v1.y + t * ey);
+      ((p.x() - edge.from.x()) * ex + (p.y() - edge.from.y()) * ey) / (ex * ex + ey * ey);
+  const Eigen::Vector2d on_edge(edge.from.x() + t * ex, edge.from.y() + t * ey);
   // Far off that edge (a near tie in the choice of edge): leave it.
-  const double off2 = (on_edge - Eigen::Vector2d(point.x, point.y)).squaredNorm();
-  return off2 < 1e-6 * (ex * ex + ey * ey) ? on_edge : Eigen::Vector2d(point.x, point.y);
+  return (on_edge - p).squaredNorm() < 1e-6 * (ex * ex + ey * ey) ? on_edge : p;
 }
 /// A face manifold's points: the reference face on `ref`, the clip points on `inc`.
 inline void facePoints(const b2Manifold &m, const PreciseTransform &ref, const b2Shape &ref_shape,
@@ -97,9 +109,9 @@ inline void facePoints(const b2Manifold &m, const PreciseTransform &ref, const b
   // The reference normal in the incident body's frame.
   const Eigen::Vector2d normal_inc(inc.cos * out.normal.x() + inc.sin * out.normal.y(),
                                    -inc.sin * out.normal.x() + inc.cos * out.normal.y());
+  const IncidentEdge edge = incidentEdge(inc_shape, normal_inc);
   for (int i = 0; i < m.pointCount; ++i) {
-    const Eigen::Vector2d clip =
-        inc.apply(onIncidentEdge(inc_shape, normal_inc, m.points[i].localPoint));
+    const Eigen::Vector2d clip = inc.apply(onIncidentEdge(edge, m.points[i].localPoint));
     const Eigen::Vector2d on_ref =
         clip + (ref_shape.m_radius - (clip - plane).dot(out.normal)) * out.normal;
     const Eigen::Vector2d on_inc = clip - inc_shape.m_radius * out.normal;
