@@ -16,6 +16,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 namespace rc {
@@ -51,6 +52,14 @@ std::string utcNow() {
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   return stamp;
+}
+
+// The process's peak resident memory so far (Linux reports kB). A resumed
+// run reports its last process only.
+long long peakMemoryBytes() {
+  rusage usage{};
+  ::getrusage(RUSAGE_SELF, &usage);
+  return static_cast<long long>(usage.ru_maxrss) * 1024;
 }
 
 // Calls the kind with the manifest kept up to date: "running" now, then
@@ -93,6 +102,7 @@ void runTracked(const std::string &manifest_path, nlohmann::json &manifest, cons
   addNotes();
   manifest["wall_time_s"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  manifest["peak_memory_bytes"] = peakMemoryBytes();
   manifest["status"] = "complete";
   writeJson(manifest_path, manifest);
 }
