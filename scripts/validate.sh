@@ -18,18 +18,19 @@
 #   SEEDS          seeds per factor point (default 5)
 #   PRED_SEEDS     seeds per stress of the calibrated prediction (default 5)
 #   CAL_SEEDS      seeds per calibration evaluation and corner (default 2)
-#   REF_SEEDS      seeds of the reference-tolerance row (default 5; a run costs
-#                  about five times a fast one)
+#   REF_SEEDS      seeds of the reference-tolerance row (default 5)
+#   JOBS           runs at a time (default 1; wall times are then per run on
+#                  a machine shared with the other runs)
 #   CRUSH_SEEDS    seeds (batches of 30 particles) per crushing point (default 5)
 #   B_FACTORS      factor rows run at 0.54 and 1.94 MPa for b (default: auto,
 #                  of the factors whose lambda_t at 1.14 MPa differs from the
 #                  baseline's by a factor of 1.5 or by 2 se, the B_MAX
 #                  (default 1) cheapest; the baseline runs all seven stresses)
-#   LARGE_SEEDS    seeds of the baseline on the 120 mm specimen (default 5;
-#                  about 2-3 minutes each; 0 skips it)
-#   LARGE_B_SEEDS  seeds per stress of the 120 mm baseline at 0.54, 1.14 and
-#                  1.94 MPa, for its b (default 3; the costliest stage)
-#   SPECIMEN       scenario of the factor study (default oedometer_small.toml)
+#   LARGE_SEEDS    seeds of the baseline on the paper's 200 mm specimen at
+#                  1.14 MPa (default 5; about 1.5 minutes each; 0 skips it)
+#   LARGE_B_SEEDS  seeds per stress of the 200 mm baseline at the seven
+#                  stresses, for its b (default 3; the costliest stage)
+#   SPECIMEN       scenario of the factor study (default oedometer_120mm.toml)
 set -euo pipefail
 
 check=0
@@ -50,11 +51,12 @@ REF_SEEDS=${REF_SEEDS:-5}
 B_MAX=${B_MAX:-1}
 LARGE_SEEDS=${LARGE_SEEDS:-5}
 LARGE_B_SEEDS=${LARGE_B_SEEDS:-3}
+JOBS=${JOBS:-1}
 CRUSH_SEEDS=${CRUSH_SEEDS:-5}
-SPECIMEN=${SPECIMEN:-oedometer_small.toml}
+SPECIMEN=${SPECIMEN:-oedometer_120mm.toml}
 PY=/usr/bin/python3
 HELPER="$PY $ROOT/scripts/validation_report.py"
-export ROOT OUT ROCKCREEP BUILD_DIR SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX LARGE_SEEDS LARGE_B_SEEDS CRUSH_SEEDS SPECIMEN
+export ROOT OUT ROCKCREEP BUILD_DIR JOBS SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX LARGE_SEEDS LARGE_B_SEEDS CRUSH_SEEDS SPECIMEN
 
 [ -x "$ROCKCREEP" ] || { echo "validate.sh: no program at $ROCKCREEP (build first)" >&2; exit 2; }
 start=$(date +%s)
@@ -95,17 +97,16 @@ fi
 # short by its time still has them (the report marks what is missing).
 # a. Crushing statistics (Figs. 6-8): A x s grid and the size series.
 log "crushing"
-"$ROCKCREEP" sweep "$OUT/study/crush_grid.toml" --out "$OUT/crush_grid" --jobs 1 --quiet || true
+"$ROCKCREEP" sweep "$OUT/study/crush_grid.toml" --out "$OUT/crush_grid" --jobs "$JOBS" --quiet || true
 "$ROCKCREEP" sweep "$OUT/study/crush_grid.toml" --out "$OUT/crush_grid" --collect > "$OUT/crush_grid_collect.log" 2>&1 || true
-"$ROCKCREEP" sweep "$OUT/study/crush_size.toml" --out "$OUT/crush_size" --jobs 1 --quiet || true
+"$ROCKCREEP" sweep "$OUT/study/crush_size.toml" --out "$OUT/crush_size" --jobs "$JOBS" --quiet || true
 "$ROCKCREEP" sweep "$OUT/study/crush_size.toml" --out "$OUT/crush_size" --collect > "$OUT/crush_size_collect.log" 2>&1 || true
 
-# b. Factor study: every factor at 1.14 MPa (one case at a time; the
-# reference-tolerance row last, it costs most).
+# b. Factor study: every factor at 1.14 MPa (the chosen cases, JOBS at a time,
+# as a Slurm array would run them; the reference-tolerance row last).
 factor_cases() {
-  for c in $($HELPER cases factors "$@"); do
-    "$ROCKCREEP" sweep "$OUT/study/factors.toml" --out "$OUT/factors" --case "$c" --jobs 1 --quiet || true
-  done
+  $HELPER cases factors "$@" | tr ' ' '\n' | grep . |
+    xargs -P "$JOBS" -I{} "$ROCKCREEP" sweep "$OUT/study/factors.toml" --out "$OUT/factors" --case {} --quiet || true
   "$ROCKCREEP" sweep "$OUT/study/factors.toml" --out "$OUT/factors" --collect > "$OUT/factors_collect.log" 2>&1 || true
 }
 log "factor study at 1.14 MPa"
@@ -114,17 +115,17 @@ factor_cases 1.14e6
 # c. Calibration on lambda_t at 1.14 MPa: corner probe of the candidate
 # parameters, calibration of the one that reaches the target, prediction.
 log "calibration: corner probe"
-"$ROCKCREEP" sweep "$OUT/study/corners.toml" --out "$OUT/corners" --jobs 1 --quiet || true
+"$ROCKCREEP" sweep "$OUT/study/corners.toml" --out "$OUT/corners" --jobs "$JOBS" --quiet || true
 "$ROCKCREEP" sweep "$OUT/study/corners.toml" --out "$OUT/corners" --collect > "$OUT/corners_collect.log" 2>&1 || true
 $HELPER files --stage calibration
 if [ -f "$OUT/study/calibration.toml" ]; then
   log "calibration: $(grep '^key' "$OUT/study/calibration.toml" | head -1)"
-  "$ROCKCREEP" calibrate "$OUT/study/calibration.toml" --out "$OUT/calibration" --jobs 1 \
+  "$ROCKCREEP" calibrate "$OUT/study/calibration.toml" --out "$OUT/calibration" --jobs "$JOBS" \
     > "$OUT/calibration.log" 2>&1 || true
   $HELPER files --stage prediction
   if [ -f "$OUT/study/prediction.toml" ]; then
     log "prediction at the seven stresses"
-    "$ROCKCREEP" sweep "$OUT/study/prediction.toml" --out "$OUT/prediction" --jobs 1 --quiet || true
+    "$ROCKCREEP" sweep "$OUT/study/prediction.toml" --out "$OUT/prediction" --jobs "$JOBS" --quiet || true
     "$ROCKCREEP" sweep "$OUT/study/prediction.toml" --out "$OUT/prediction" --collect \
       > "$OUT/prediction_collect.log" 2>&1 || true
   fi
@@ -139,11 +140,11 @@ factor_cases 0.54e6 1.94e6
 log "factor study: reference tolerances at 1.14 MPa"
 factor_cases 1.14e6 --reference
 
-# e. The baseline on the issue's 120 mm specimen (5-40 mm grading), 1.14 MPa,
-# LARGE_SEEDS seeds (0: skipped): whether the small specimen's lambda_t holds.
+# e. The baseline on the paper's 200 mm specimen (5-40 mm grading), 1.14 MPa,
+# LARGE_SEEDS seeds (0: skipped): whether the factor study's lambda_t holds.
 if [ "$LARGE_SEEDS" -gt 0 ]; then
-  log "120 mm specimen, baseline at 1.14 MPa"
-  "$ROCKCREEP" sweep "$OUT/study/large.toml" --out "$OUT/large" --jobs 1 --quiet || true
+  log "200 mm specimen, baseline at 1.14 MPa"
+  "$ROCKCREEP" sweep "$OUT/study/large.toml" --out "$OUT/large" --jobs "$JOBS" --quiet || true
   "$ROCKCREEP" sweep "$OUT/study/large.toml" --out "$OUT/large" --collect > "$OUT/large_collect.log" 2>&1 || true
 fi
 
@@ -152,11 +153,11 @@ log "closed-form checks"
 ctest --test-dir "$BUILD_DIR" -R "$($HELPER ctest-regex)" --output-on-failure \
   > "$OUT/ctest.log" 2>&1 || true
 
-# g. b of the baseline on the 120 mm specimen (0.54, 1.14, 1.94 MPa,
+# g. b of the baseline on the 200 mm specimen (the seven stresses,
 # LARGE_B_SEEDS seeds; 0: skipped): the costliest stage, last.
 if [ "$LARGE_B_SEEDS" -gt 0 ]; then
-  log "120 mm specimen, b of the baseline"
-  "$ROCKCREEP" sweep "$OUT/study/large_b.toml" --out "$OUT/large_b" --jobs 1 --quiet || true
+  log "200 mm specimen, b of the baseline"
+  "$ROCKCREEP" sweep "$OUT/study/large_b.toml" --out "$OUT/large_b" --jobs "$JOBS" --quiet || true
   "$ROCKCREEP" sweep "$OUT/study/large_b.toml" --out "$OUT/large_b" --collect > "$OUT/large_b_collect.log" 2>&1 || true
 fi
 

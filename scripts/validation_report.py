@@ -34,26 +34,31 @@ REF_SEEDS = int(os.environ.get("REF_SEEDS", "5"))
 B_MAX = int(os.environ.get("B_MAX", "1"))
 LARGE_SEEDS = int(os.environ.get("LARGE_SEEDS", "5"))
 LARGE_B_SEEDS = int(os.environ.get("LARGE_B_SEEDS", "3"))
-SPECIMEN = os.environ.get("SPECIMEN", "oedometer_small.toml")
+SPECIMEN = os.environ.get("SPECIMEN", "oedometer_120mm.toml")
+JOBS = int(os.environ.get("JOBS", "1"))
 STUDY = OUT / "study"
 
 ALL_STRESSES = [0.54e6, 0.74e6, 1.14e6, 1.34e6, 1.54e6, 1.74e6, 1.94e6]
 STRESSES = ALL_STRESSES  # the factor sweep's [vary]; which of them run is chosen per row
-FAST = {"numerics.profile": "fast"}
-# One factor at a time against the baseline (today's defaults, fast profile).
+BASE = {"numerics.profile": "default"}
+# One factor at a time against the baseline (today's defaults).
 FACTORS = [
-    ("baseline", "today's defaults (Table 1, hexagon cells, min_energy, dormant closed cracks, rigid strain)", dict(FAST)),
-    ("elastic", "`test.elastic_strain=true`", {**FAST, "test.elastic_strain": True}),
-    ("text_params", "`crack.parameter_set=text` (K_c 1.0 MPa m^0.5, K_0 0.3 K_c)", {**FAST, "crack.parameter_set": "text"}),
-    ("disk", "`sample.cell_shape=disk`", {**FAST, "sample.cell_shape": "disk"}),
-    ("pair_split", "`contact.bond_load=pair_split`", {**FAST, "contact.bond_load": "pair_split"}),
-    ("box2d", "`contact.bond_load=box2d`", {**FAST, "contact.bond_load": "box2d"}),
-    ("closed_shear", "`crack.closed=shear`", {**FAST, "crack.closed": "shear"}),
-    ("closed_shear_friction", "`crack.closed=shear_friction`", {**FAST, "crack.closed": "shear_friction"}),
-    ("reference", "`numerics.profile=box2d_reference` (tolerances / 10, averaged force, motion 1e-3)", {"numerics.profile": "box2d_reference"}),
-    ("quasi_static", "`numerics.profile=quasi_static`, `contact.bond_load=soft` (soft contacts in static equilibrium, README \"Soft contacts\")",
-     {"numerics.profile": "quasi_static", "contact.bond_load": "soft"}),
+    ("baseline", "today's defaults (Table 1, hexagon cells, soft contacts in static equilibrium carrying the bonds, "
+     "dormant closed cracks, rigid-cell strain)", dict(BASE)),
+    ("elastic", "`test.elastic_strain=true` (the bonds' elastic strain added)", {**BASE, "test.elastic_strain": True}),
+    ("text_params", "`crack.parameter_set=text` (K_c 1.0 MPa m^0.5, K_0 0.3 K_c)", {**BASE, "crack.parameter_set": "text"}),
+    ("disk", "`sample.cell_shape=disk`", {**BASE, "sample.cell_shape": "disk"}),
+    ("min_energy", "`contact.bond_load=min_energy` (bond loads from the min-energy solve on the soft geometry)",
+     {**BASE, "contact.bond_load": "min_energy"}),
+    ("closed_shear", "`crack.closed=shear`", {**BASE, "crack.closed": "shear"}),
+    ("closed_shear_friction", "`crack.closed=shear_friction`", {**BASE, "crack.closed": "shear_friction"}),
+    ("reference", "`numerics.profile=reference` (tolerance / 10, a collision every iteration)",
+     {"numerics.profile": "reference"}),
+    ("rigid_contacts", "`numerics.profile=fast` (Box2D's rigid contacts, min_energy bond loads: the earlier "
+     "validation's baseline)", {"numerics.profile": "fast"}),
 ]
+SPECIMENS = {"oedometer_small.toml": "60 x 60 mm, 5-10 mm grading",
+             "oedometer_120mm.toml": "120 x 120 mm, 5-40 mm grading, the issue's reduced specimen"}
 # Candidate parameters for the lambda_t calibration, probed at one corner each
 # (the baseline is the other): (key, corner, lower bound, upper bound).
 CANDIDATES = [
@@ -184,17 +189,15 @@ def stage_base():
         comment="factor study: one factor at a time, three stresses (cases run selectively by validate.sh)"))
     corner_rows = [{key: corner} for key, corner, *_ in CANDIDATES]
     write(STUDY / "corners.toml", sweep_text(
-        SPECIMEN, CAL_SEEDS, {**QUIET_OEDO, **FAST, "test.stress_Pa": 1.14e6}, rows=corner_rows,
+        SPECIMEN, CAL_SEEDS, {**QUIET_OEDO, **BASE, "test.stress_Pa": 1.14e6}, rows=corner_rows,
         comment="corner probe of the lambda_t calibration candidates"))
     write(STUDY / "large.toml", sweep_text(
-        "oedometer_creep.toml", max(LARGE_SEEDS, 1),
-        {**QUIET_OEDO, **FAST, "sample.width_m": 0.12, "sample.height_m": 0.12, "test.stress_Pa": 1.14e6},
-        comment="the baseline on the issue's 120 mm specimen (5-40 mm grading) at 1.14 MPa"))
+        "oedometer_creep.toml", max(LARGE_SEEDS, 1), {**QUIET_OEDO, **BASE, "test.stress_Pa": 1.14e6},
+        comment="the baseline on the paper's 200 mm specimen size (5-40 mm grading) at 1.14 MPa"))
     write(STUDY / "large_b.toml", sweep_text(
-        "oedometer_creep.toml", max(LARGE_B_SEEDS, 1),
-        {**QUIET_OEDO, **FAST, "sample.width_m": 0.12, "sample.height_m": 0.12},
-        vary={"test.stress_Pa": [0.54e6, 1.14e6, 1.94e6]},
-        comment="b of the baseline on the 120 mm specimen (5-40 mm grading)"))
+        "oedometer_creep.toml", max(LARGE_B_SEEDS, 1), {**QUIET_OEDO, **BASE},
+        vary={"test.stress_Pa": ALL_STRESSES},
+        comment="b of the baseline on the 200 mm specimen (5-40 mm grading), the seven stresses"))
     write(STUDY / "crush_grid.toml", sweep_text(
         "single_particle_crush.toml", CRUSH_SEEDS, QUIET_CRUSH, vary={"crack.A": CRUSH_A, "crack.s": CRUSH_S},
         comment="crushing: sigma_0 and m over A and s (Figs. 6-7)"))
@@ -230,7 +233,7 @@ def stage_calibration():
     text = "\n".join([
         "# calibration of lambda_t (Eq. 14 as the paper words it) at 1.14 MPa to Table 2, scale 1",
         f'scenario = "{ROOT / "scenarios" / SPECIMEN}"', f"seeds = {CAL_SEEDS}", "", "[set]",
-        *[f"{k} = {toml_value(v)}" for k, v in {**QUIET_OEDO, **FAST, "test.stress_Pa": 1.14e6}.items()], "",
+        *[f"{k} = {toml_value(v)}" for k, v in {**QUIET_OEDO, **BASE, "test.stress_Pa": 1.14e6}.items()], "",
         "[[parameter]]", f'key = "{key}"', f"min = {lo!r}", f"max = {hi!r}", "",
         "[[target]]", 'quantity = "lambda_t_paper_t1"', f"value = {target_lambda():.4g}", f'parameter = "{key}"', "",
         "[search]", "max_evaluations = 5", "probe_corners = false", ""])
@@ -252,7 +255,7 @@ def stage_prediction():
     par = cal["parameters"][0]
     fitted = float(f"{par['fitted']:.3g}")
     write(path, sweep_text(
-        SPECIMEN, PRED_SEEDS, {**QUIET_OEDO, **FAST, par["key"]: fitted}, vary={"test.stress_Pa": ALL_STRESSES},
+        SPECIMEN, PRED_SEEDS, {**QUIET_OEDO, **BASE, par["key"]: fitted}, vary={"test.stress_Pa": ALL_STRESSES},
         comment=f"prediction: {par['key']} calibrated at 1.14 MPa ({fitted}), the seven stress levels"))
 
 
@@ -473,7 +476,7 @@ def cmd_report():
         add(f"- run time: this invocation {info.get('wall_s', '?')} s; "
             f"{len(invocations)} invocation(s) of the script ({interrupted} of them stopped and resumed by the "
             f"next" + (f", {unfinished} with no end recorded" if unfinished else "") + f"), {wall_total} s in all "
-            f"({wall_total / 60:.1f} min wall, one run at a time); "
+            f"({wall_total / 60:.1f} min wall, {JOBS} run(s) at a time); "
             f"the {runs_count} complete runs it used took {runs_wall:.0f} s ({runs_wall / 60:.1f} min) by their manifests")
     lg0 = read_csv(OUT / "large" / "sweep_groups.csv")
     fb0 = factor_groups().get(("baseline", 1.14e6))
