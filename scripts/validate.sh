@@ -30,6 +30,8 @@
 #                  1.14 MPa (default 5; about 1.5 minutes each; 0 skips it)
 #   LARGE_B_SEEDS  seeds per stress of the 200 mm baseline at the seven
 #                  stresses, for its b (default 3; the costliest stage)
+#   PAPER_SEEDS    seeds of the paper's specimen (oedometer_paper_specimen.toml)
+#                  at 1.14 MPa (default 3; 0 skips it)
 #   SPECIMEN       scenario of the factor study (default oedometer_120mm.toml)
 set -euo pipefail
 
@@ -51,12 +53,13 @@ REF_SEEDS=${REF_SEEDS:-5}
 B_MAX=${B_MAX:-1}
 LARGE_SEEDS=${LARGE_SEEDS:-5}
 LARGE_B_SEEDS=${LARGE_B_SEEDS:-3}
+PAPER_SEEDS=${PAPER_SEEDS:-3}
 JOBS=${JOBS:-1}
 CRUSH_SEEDS=${CRUSH_SEEDS:-5}
 SPECIMEN=${SPECIMEN:-oedometer_120mm.toml}
 PY=/usr/bin/python3
 HELPER="$PY $ROOT/scripts/validation_report.py"
-export ROOT OUT ROCKCREEP BUILD_DIR JOBS SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX LARGE_SEEDS LARGE_B_SEEDS CRUSH_SEEDS SPECIMEN
+export ROOT OUT ROCKCREEP BUILD_DIR JOBS SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX LARGE_SEEDS LARGE_B_SEEDS PAPER_SEEDS CRUSH_SEEDS SPECIMEN
 
 [ -x "$ROCKCREEP" ] || { echo "validate.sh: no program at $ROCKCREEP (build first)" >&2; exit 2; }
 start=$(date +%s)
@@ -95,12 +98,15 @@ fi
 
 # Order of work: the cheap and the central parts first, so that a run cut
 # short by its time still has them (the report marks what is missing).
-# a. Crushing statistics (Figs. 6-8): A x s grid and the size series.
+# a. Crushing statistics (Figs. 6-8): A x s grid, the size series, and the grid
+# with finer cells (resolution).
 log "crushing"
 "$ROCKCREEP" sweep "$OUT/study/crush_grid.toml" --out "$OUT/crush_grid" --jobs "$JOBS" --quiet || true
 "$ROCKCREEP" sweep "$OUT/study/crush_grid.toml" --out "$OUT/crush_grid" --collect > "$OUT/crush_grid_collect.log" 2>&1 || true
 "$ROCKCREEP" sweep "$OUT/study/crush_size.toml" --out "$OUT/crush_size" --jobs "$JOBS" --quiet || true
 "$ROCKCREEP" sweep "$OUT/study/crush_size.toml" --out "$OUT/crush_size" --collect > "$OUT/crush_size_collect.log" 2>&1 || true
+"$ROCKCREEP" sweep "$OUT/study/crush_refined.toml" --out "$OUT/crush_refined" --jobs "$JOBS" --quiet || true
+"$ROCKCREEP" sweep "$OUT/study/crush_refined.toml" --out "$OUT/crush_refined" --collect > "$OUT/crush_refined_collect.log" 2>&1 || true
 
 # b. Factor study: every factor at 1.14 MPa (the chosen cases, JOBS at a time,
 # as a Slurm array would run them; the reference-tolerance row last).
@@ -146,6 +152,14 @@ if [ "$LARGE_SEEDS" -gt 0 ]; then
   log "200 mm specimen, baseline at 1.14 MPa"
   "$ROCKCREEP" sweep "$OUT/study/large.toml" --out "$OUT/large" --jobs "$JOBS" --quiet || true
   "$ROCKCREEP" sweep "$OUT/study/large.toml" --out "$OUT/large" --collect > "$OUT/large_collect.log" 2>&1 || true
+fi
+
+# e2. The paper's specimen (550 clusters, porosity 0.33; PAPER_SEEDS seeds at
+# 1.14 MPa, 0: skipped) against the 200 mm baseline: the specimen factor.
+if [ "$PAPER_SEEDS" -gt 0 ]; then
+  log "the paper's specimen at 1.14 MPa"
+  "$ROCKCREEP" sweep "$OUT/study/paper_specimen.toml" --out "$OUT/paper_specimen" --jobs "$JOBS" --quiet || true
+  "$ROCKCREEP" sweep "$OUT/study/paper_specimen.toml" --out "$OUT/paper_specimen" --collect > "$OUT/paper_specimen_collect.log" 2>&1 || true
 fi
 
 # f. Closed-form checks (the ctest subset).

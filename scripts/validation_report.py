@@ -34,6 +34,7 @@ REF_SEEDS = int(os.environ.get("REF_SEEDS", "5"))
 B_MAX = int(os.environ.get("B_MAX", "1"))
 LARGE_SEEDS = int(os.environ.get("LARGE_SEEDS", "5"))
 LARGE_B_SEEDS = int(os.environ.get("LARGE_B_SEEDS", "3"))
+PAPER_SEEDS = int(os.environ.get("PAPER_SEEDS", "3"))
 SPECIMEN = os.environ.get("SPECIMEN", "oedometer_120mm.toml")
 JOBS = int(os.environ.get("JOBS", "1"))
 STUDY = OUT / "study"
@@ -72,6 +73,7 @@ CTEST_SUITES = ["StressIntensity", "Mts", "Charles", "CreepClock", "CrackLength"
                 "PowerLawFit", "LogTimeSlope", "Oedometer.StrainIsRigidPlusElastic", "QuasiStatic"]
 CRUSH_A = [0.1, 0.3, 0.5, 0.7]
 CRUSH_S = [0.05, 0.1, 0.2]
+CRUSH_REFINEMENTS = [2, 3]  # particle.refinement of the resolution study (1 is the grid)
 
 
 def toml_value(v):
@@ -198,9 +200,16 @@ def stage_base():
         "oedometer_creep.toml", max(LARGE_B_SEEDS, 1), {**QUIET_OEDO, **BASE},
         vary={"test.stress_Pa": ALL_STRESSES},
         comment="b of the baseline on the 200 mm specimen (5-40 mm grading), the seven stresses"))
+    write(STUDY / "paper_specimen.toml", sweep_text(
+        "oedometer_paper_specimen.toml", max(PAPER_SEEDS, 1), {**QUIET_OEDO, **BASE, "test.stress_Pa": 1.14e6},
+        comment="the paper's specimen (550 clusters, porosity 0.33) at 1.14 MPa"))
     write(STUDY / "crush_grid.toml", sweep_text(
         "single_particle_crush.toml", CRUSH_SEEDS, QUIET_CRUSH, vary={"crack.A": CRUSH_A, "crack.s": CRUSH_S},
         comment="crushing: sigma_0 and m over A and s (Figs. 6-7)"))
+    write(STUDY / "crush_refined.toml", sweep_text(
+        "single_particle_crush.toml", CRUSH_SEEDS, QUIET_CRUSH,
+        vary={"particle.refinement": CRUSH_REFINEMENTS, "crack.A": CRUSH_A, "crack.s": CRUSH_S},
+        comment="crushing: the A x s grid with cells 2 and 3 times smaller at the same D (resolution)"))
     write(STUDY / "crush_size.toml", sweep_text(
         "single_particle_size_series.toml", CRUSH_SEEDS, QUIET_CRUSH, vary={"particle.shape": ["c"]},
         comment="crushing: size effect (Fig. 8), shape c, A 0.5, s 0.1"))
@@ -478,21 +487,16 @@ def cmd_report():
             f"next" + (f", {unfinished} with no end recorded" if unfinished else "") + f"), {wall_total} s in all "
             f"({wall_total / 60:.1f} min wall, {JOBS} run(s) at a time); "
             f"the {runs_count} complete runs it used took {runs_wall:.0f} s ({runs_wall / 60:.1f} min) by their manifests")
-    lg0 = read_csv(OUT / "large" / "sweep_groups.csv")
-    fb0 = factor_groups().get(("baseline", 1.14e6))
-    cost = (num(lg0[0].get("wall_time_s_mean")) / num(fb0.get("wall_time_s_mean"))
-            if lg0 and fb0 and num(lg0[0].get("wall_time_s_mean")) and num(fb0.get("wall_time_s_mean")) else None)
-    add(f"- specimen of the factor study: `scenarios/{SPECIMEN}` (60 x 60 mm, 5-10 mm grading), not the issue's "
-        f"120 mm, to fit the budget of about an hour of one core"
-        + (f" (a 120 mm run at 1.14 MPa took {cost:.1f} times a small one here)" if cost else "")
-        + f"; the baseline was also run on the 120 mm specimen ({LARGE_SEEDS} seeds at 1.14 MPa, "
-        f"{LARGE_B_SEEDS} per stress for its b; section 2)")
+    add(f"- specimen of the factor study: `scenarios/{SPECIMEN}` ({SPECIMENS.get(SPECIMEN, 'see the file')}); "
+        f"the baseline was also run on the paper's 200 mm specimen size ({LARGE_SEEDS} seeds at 1.14 MPa, "
+        f"{LARGE_B_SEEDS} per stress at the seven stresses for its b) and on the paper's specimen "
+        f"({PAPER_SEEDS} seeds; section 2b)")
     add(f"- seeds: {SEEDS} per factor point (the reference-tolerance row: {REF_SEEDS}), {CAL_SEEDS} per calibration "
         f"evaluation, {PRED_SEEDS} per predicted stress, {CRUSH_SEEDS} batches of 30 particles per crushing point; "
         "± is the sample standard deviation over seeds, (n) the number of complete seeds")
-    add("- equilibrium: `numerics.profile=fast` for every creep run but the reference-tolerance row (README "
-        "\"Speed and accuracy\": the same creep strain and lambda_t as the reference in the ensemble, but more "
-        "failures, z +2.4, and more clusters broken); `output.vtk=false`, `output.tables=false`")
+    add("- equilibrium: today's default (`numerics.profile=default`: soft contacts brought to static equilibrium, "
+        "README \"Speed and accuracy\"; within 0.7 standard errors of its reference in the ensemble) for every "
+        "creep run but the rows that name another profile; `output.vtk=false`, `output.tables=false`")
     add("")
 
     # ---- 1 ctest
@@ -630,24 +634,30 @@ def cmd_report():
             f"failures {fmt(fe)} against {fmt(fb)} (means).")
         add("")
 
-    # ---- 2b the 120 mm specimen
+    # ---- 2b the 200 mm specimen and the paper's
+    specimen_rows = [(f"{SPECIMENS.get(SPECIMEN, SPECIMEN)} (factor study baseline)", base)]
     lg = read_csv(OUT / "large" / "sweep_groups.csv")
+    ps = read_csv(OUT / "paper_specimen" / "sweep_groups.csv")
     if lg:
         shutil.copy(OUT / "large" / "sweep_groups.csv", csvdir / "large_groups.csv")
-        g = lg[0]
-        lc = [c for c in read_csv(OUT / "large" / "sweep_cases.csv")]
-        done = sum(c.get("status") == "complete" for c in lc)
-        add(f"The baseline on the issue's 120 mm specimen (`oedometer_creep.toml` with `sample.width_m` = "
-            f"`sample.height_m` = 0.12, 5-40 mm grading, fast profile, 1.14 MPa; {done} of {len(lc)} seeds complete"
-            + (", **partial**" if done < len(lc) else "") + "):")
+        specimen_rows.append(("200 x 200 mm, 5-40 mm, deposited (`oedometer_creep.toml`)", lg[0]))
+    if ps:
+        shutil.copy(OUT / "paper_specimen" / "sweep_groups.csv", csvdir / "paper_specimen_groups.csv")
+        specimen_rows.append(("the paper's specimen (`oedometer_paper_specimen.toml`: paper-count grading, "
+                              "compacted to porosity 0.33)", ps[0]))
+    if lg or ps:
+        add("## 2b. The paper's specimen size and the paper's specimen (1.14 MPa)")
         add("")
-        add("| specimen | lambda_t_paper_t1 | lambda_t_fitted_window | instantaneous strain | creep strain | clusters broken | Hardin B_r | failures |")
-        add("| --- | --- | --- | --- | --- | --- | --- | --- |")
-        for label, gg in [("60 mm, 5-10 mm (baseline above)", base), ("120 mm, 5-40 mm", g)]:
-            add(f"| {label} | {ms(gg, 'lambda_t_paper_t1')} | {ms(gg, 'lambda_t_fitted_window')} | "
+        add("| specimen | clusters | porosity | lambda_t_paper_t1 | lambda_t_fitted_window | instantaneous strain | "
+            "creep strain | clusters broken | Hardin B_r | failures | run wall time (s) |")
+        add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+        for label, gg in specimen_rows:
+            add(f"| {label} | {ms(gg, 'particles', 3)} | {ms(gg, 'preparation_porosity')} | "
+                f"{ms(gg, 'lambda_t_paper_t1')} | {ms(gg, 'lambda_t_fitted_window')} | "
                 f"{ms(gg, 'instantaneous_strain')} | {ms(gg, 'creep_strain')} | {ms(gg, 'clusters_broken')} | "
-                f"{ms(gg, 'hardin_Br')} | {ms(gg, 'failures')} |")
-        add(f"| paper, Table 2 scale 1 (200 mm, 5-40 mm) | {fmt(target)} | | | | | | |")
+                f"{ms(gg, 'hardin_Br')} | {ms(gg, 'failures')} | {ms(gg, 'wall_time_s')} |")
+        add(f"| paper, Table 2 scale 1 (200 mm, 550 clusters, porosity 0.33) | 550 | 0.33 | {fmt(target)} | | "
+            "\"much larger\" than creep | | | | | |")
         add("")
     lbg = read_csv(OUT / "large_b" / "sweep_groups.csv")
     if lbg:
@@ -657,18 +667,21 @@ def cmd_report():
             shutil.copy(OUT / "large_b" / "sweep_fits.csv", csvdir / "large_b_fits.csv")
         lbc = read_csv(OUT / "large_b" / "sweep_cases.csv")
         done = sum(c.get("status") == "complete" for c in lbc)
-        add(f"b of the baseline on the 120 mm specimen (`OUTDIR/study/large_b.toml`, {LARGE_B_SEEDS} seeds per "
+        add(f"b of the baseline on the 200 mm specimen (`OUTDIR/study/large_b.toml`, {LARGE_B_SEEDS} seeds per "
             f"stress, {done} of {len(lbc)} runs complete" + (", **partial**" if done < len(lbc) else "") + "):")
         add("")
-        add("| stress (MPa) | lambda_t (Eq. 14) | lambda_t_paper_t1 | creep strain | failures |")
-        add("| --- | --- | --- | --- | --- |")
+        add("| stress (MPa) | lambda_t (Eq. 14) | lambda_t_paper_t1 | paper (Table 2) | ours / paper | instantaneous strain | creep strain | failures |")
+        add("| --- | --- | --- | --- | --- | --- | --- | --- |")
         for g in lbg:
-            add(f"| {num(g['test.stress_Pa']) / 1e6:.2f} | {ms(g, 'lambda_t')} | {ms(g, 'lambda_t_paper_t1')} | "
+            st = num(g["test.stress_Pa"])
+            m = num(g.get("lambda_t_paper_t1_mean"))
+            add(f"| {st / 1e6:.2f} | {ms(g, 'lambda_t')} | {ms(g, 'lambda_t_paper_t1')} | {fmt(paper_lambda(st))} | "
+                f"{fmt(m / paper_lambda(st) if m else None)} | {ms(g, 'instantaneous_strain')} | "
                 f"{ms(g, 'creep_strain')} | {ms(g, 'failures')} |")
         add("")
         if lbf:
             f = lbf[0]
-            add(f"Eq. 15 fit (120 mm): {fit_text(f)}; the paper's scale 1: b = {b_paper:.2f}; Eq. 16 at d_max 40 mm: "
+            add(f"Eq. 15 fit (200 mm): {fit_text(f)}; the paper's scale 1: b = {b_paper:.2f}; Eq. 16 at d_max 40 mm: "
                 f"b = {eq16(0.04)[1]:.2f}.")
             add("")
 
@@ -678,7 +691,7 @@ def cmd_report():
     corners = corner_results()
     add(f"Target: lambda_t_paper_t1 = {fmt(target)} at 1.14 MPa (Table 2, DEM scale 1: "
         f"{paper_fit()['a']:.3g} x 1.14^{b_paper:.3f}). Corner probe (`OUTDIR/study/corners.toml`, "
-        f"{CAL_SEEDS} seeds, fast profile), each candidate at one end of its range, the baseline at the other:")
+        f"{CAL_SEEDS} seeds, default profile), each candidate at one end of its range, the baseline at the other:")
     add("")
     add("| parameter | baseline value | corner | lambda_t_paper_t1 at the corner | creep strain | failures | brackets the target |")
     add("| --- | --- | --- | --- | --- | --- | --- |")
@@ -728,7 +741,7 @@ def cmd_report():
             if pf:
                 shutil.copy(OUT / "prediction" / "sweep_fits.csv", csvdir / "prediction_fits.csv")
             fitted = float(f"{par['fitted']:.3g}")
-            add(f"Prediction with `{par['key']}` = {fitted:g} (fast profile, {PRED_SEEDS} seeds per stress, "
+            add(f"Prediction with `{par['key']}` = {fitted:g} (default profile, {PRED_SEEDS} seeds per stress, "
                 "`OUTDIR/study/prediction.toml`) against Table 2 DEM scale 1:")
             add("")
             add("| stress (MPa) | lambda_t_paper_t1 | lambda_t (Eq. 14) | lambda_t_fitted_window | paper (Table 2) | ours / paper (paper_t1 mean) | creep strain | failures |")
@@ -791,6 +804,46 @@ def cmd_report():
             ta, ts = trends[q]
             sc = 1e-6 if "sigma0" in q else 1
             add(f"| {label} | {ta * sc:+.3g} | {ts * sc:+.3g} | {paper_txt} |")
+        add("")
+    refined = read_csv(OUT / "crush_refined" / "sweep_groups.csv")
+    if refined:
+        shutil.copy(OUT / "crush_refined" / "sweep_groups.csv", csvdir / "crush_refined_groups.csv")
+        add("Resolution (`OUTDIR/study/crush_refined.toml`: the same grid with `particle.refinement` k = "
+            + ", ".join(str(k) for k in CRUSH_REFINEMENTS) + ", cells k times smaller at the same D and outline, "
+            "about k^2 times the cells; the crack lengths follow the bond width, l = alpha d, as in the paper). "
+            "Means ± sd over the seeds, with k = 1 from the grid above:")
+        add("")
+        add("| k | cells (shape c) | A | s | sigma_0 plate (MPa) | m plate | sigma_0 rigid gap (MPa) | m rigid gap |")
+        add("| --- | --- | --- | --- | --- | --- | --- | --- |")
+        by_k = {1: cg}
+        for k in CRUSH_REFINEMENTS:
+            by_k[k] = [g for g in refined if num(g.get("particle.refinement")) == k]
+        cells_c = {1: 37}
+        for k in CRUSH_REFINEMENTS:
+            run = next(iter(sorted((OUT / "crush_refined").glob(f"*refinement-{k}_*/crush_results.csv"))), None)
+            rows_ = read_csv(run) if run else []
+            cells_c[k] = rows_[0].get("cells", "") if rows_ and "cells" in rows_[0] else ""
+        for k, gs in by_k.items():
+            for g in gs:
+                if num(g["crack.s"]) != 0.1 and num(g["crack.A"]) not in (0.1, 0.5):
+                    continue  # the A series at s 0.1 and the s series at A 0.1 and 0.5
+                add(f"| {k} | {cells_c.get(k, '')} | {num(g['crack.A']):g} | {num(g['crack.s']):g} | "
+                    f"{mpa(g, 'weibull_sigma0_plate_distance_Pa')} | {ms(g, 'weibull_m_plate_distance')} | "
+                    f"{mpa(g, 'weibull_sigma0_Pa')} | {ms(g, 'weibull_m')} |")
+        add("")
+        add("Trends by resolution (as above, per unit of A or s):")
+        add("")
+        add("| k | d sigma_0 plate / dA (MPa) | d m plate / dA | d m plate / ds | d m rigid / dA | d m rigid / ds | "
+            "m plate at A 0.5, s 0.1 |")
+        add("| --- | --- | --- | --- | --- | --- | --- |")
+        for k, gs in by_k.items():
+            t = crush_trends(gs)
+            if not t:
+                continue
+            ref = next((g for g in gs if num(g["crack.A"]) == 0.5 and num(g["crack.s"]) == 0.1), None)
+            add(f"| {k} | {t['weibull_sigma0_plate_distance_Pa'][0] * 1e-6:+.3g} | "
+                f"{t['weibull_m_plate_distance'][0]:+.3g} | {t['weibull_m_plate_distance'][1]:+.3g} | "
+                f"{t['weibull_m'][0]:+.3g} | {t['weibull_m'][1]:+.3g} | {ms(ref, 'weibull_m_plate_distance')} |")
         add("")
     # size series
     size_rows = []

@@ -67,8 +67,53 @@ TEST(Cluster, HexagonCellsTileWithTheirNeighbours) {
   EXPECT_NEAR(x_max - x_min, 0.018, 1e-12);
 }
 
+TEST(Cluster, RefinementOneIsThePapersCluster) {
+  for (const std::string &name : clusterShapeNames()) {
+    const ClusterGeometry coarse = makeCluster(name, 0.018), same = makeCluster(name, 0.018, {}, 1);
+    ASSERT_EQ(same.cellCount(), coarse.cellCount()) << name;
+    for (int c = 0; c < coarse.cellCount(); ++c)
+      EXPECT_EQ(same.cell_centres_m[c], coarse.cell_centres_m[c]) << name; // same order too
+  }
+}
+
+TEST(Cluster, RefinedCellsFillTheSameOutline) {
+  for (const std::string &name : clusterShapeNames())
+    for (int k : {2, 3}) {
+      const ClusterGeometry coarse = makeCluster(name, 0.018),
+                            fine = makeCluster(name, 0.018, {}, k);
+      EXPECT_DOUBLE_EQ(fine.cell_radius_m, coarse.cell_radius_m / k);
+      // Every fine centre lies in a coarse cell: within its circumradius of a coarse centre.
+      Vec2 centroid_fine = Vec2::Zero(), centroid_coarse = Vec2::Zero();
+      for (const Vec2 &c : fine.cell_centres_m) {
+        double nearest = 1.0;
+        for (const Vec2 &cc : coarse.cell_centres_m) nearest = std::min(nearest, (c - cc).norm());
+        EXPECT_LE(nearest, coarse.cellExtent_m() * (1 + 1e-9)) << name << " k " << k;
+        centroid_fine += c / fine.cellCount();
+      }
+      for (const Vec2 &cc : coarse.cell_centres_m) centroid_coarse += cc / coarse.cellCount();
+      // The same area up to the outline's own cells: k^2 fine cells per coarse one, plus at
+      // most the fine sites on the outline (one row of them, about k per coarse edge).
+      const double area_ratio =
+          fine.cellCount() * fine.cellArea_m2() / (coarse.cellCount() * coarse.cellArea_m2());
+      EXPECT_GE(area_ratio, 1.0) << name << " k " << k; // ties on the outline are kept
+      EXPECT_LE(area_ratio, 1.0 + 1.5 / std::sqrt(double(coarse.cellCount())))
+          << name << " k " << k;
+      EXPECT_LE((centroid_fine - centroid_coarse).norm(), fine.cell_radius_m) << name << " k " << k;
+      // Bonds join fine neighbours, every close pair once, and none hangs on a single bond.
+      std::vector<int> neighbours(fine.cellCount(), 0);
+      for (const BondGeometry &b : fine.bonds) {
+        EXPECT_NEAR((fine.cell_centres_m[b.cell_b] - fine.cell_centres_m[b.cell_a]).norm(),
+                    2.0 * fine.cell_radius_m, 1e-15);
+        ++neighbours[b.cell_a];
+        ++neighbours[b.cell_b];
+      }
+      for (int n : neighbours) EXPECT_GE(n, 2) << name << " k " << k;
+    }
+}
+
 TEST(Cluster, InvalidInputThrows) {
   EXPECT_THROW(makeCluster("zz", 0.018), std::invalid_argument);
   EXPECT_THROW(makeCluster("c", 0.0), std::invalid_argument);
   EXPECT_THROW(makeCluster("c", -1.0), std::invalid_argument);
+  EXPECT_THROW(makeCluster("c", 0.018, CellShape::hexagon, 0), std::invalid_argument);
 }

@@ -31,8 +31,9 @@ struct BondGeometry {
 struct ClusterGeometry {
   std::string shape_name; ///< "hex61", "a", "b", "c" or "d"
   CellShape cell_shape = CellShape::hexagon;
-  double diameter_m = 0.0;    ///< D of the parent 61-cell patch (= 9 cell spacings)
-  double cell_radius_m = 0.0; ///< r: half the centre spacing, D/18; bond width is 2r
+  double diameter_m = 0.0;    ///< D of the parent 61-cell patch (= 9 k cell spacings)
+  double cell_radius_m = 0.0; ///< r: half the centre spacing, D/(18 k); bond width is 2r
+  int refinement = 1;         ///< k: cells per k = 1 cell spacing
   std::vector<Vec2> cell_centres_m;
   std::vector<BondGeometry> bonds;
 
@@ -56,9 +57,12 @@ constexpr double cellRadiusForDiameter_m(double diameter_m) {
 const std::vector<std::string> &clusterShapeNames();
 
 /// Builds a cluster. diameter_m sets the cell size through the parent patch:
-/// r = D/18 (the 61-cell patch is 9 cells across). Throws std::invalid_argument
-/// for an unknown shape name or a non-positive diameter.
+/// r = D/18 (the 61-cell patch is 9 cells across). refinement k > 1 fills the
+/// same outline with cells k times smaller, r = D/(18 k): a cell is kept where
+/// its centre lies in a cell of the k = 1 shape (on a shared outline, in any of
+/// them), about k^2 times the cells. Throws std::invalid_argument for an
+/// unknown shape name, a non-positive diameter or a refinement below 1.
 ClusterGeometry makeCluster(std::string_view shape_name, double diameter_m,
-                            CellShape cell_shape = CellShape::hexagon);
+                            CellShape cell_shape = CellShape::hexagon, int refinement = 1);
 
 } // namespace rc

@@ -44,7 +44,7 @@ private:
     world.friction = def.friction;
     // One particle size per scene: tie Box2D's unit to the cell radius so that
     // its absolute tolerances scale with D and the size effect is not polluted.
-    world.scale = Scale::perCellRadius(cellRadiusForDiameter_m(def.diameter_m));
+    world.scale = Scale::perCellRadius(cellRadiusForDiameter_m(def.diameter_m) / def.refinement);
     return world;
   }
   void build();
@@ -75,7 +75,8 @@ void CrushTest::build() {
                                ? 2.0 * std::numbers::pi * rng_.uniform()
                                : def_.orientation_deg * std::numbers::pi / 180.0;
   Particle particle =
-      makeParticle(makeCluster(shape, def_.diameter_m, def_.cell_shape), def_.crack, rng_.get());
+      makeParticle(makeCluster(shape, def_.diameter_m, def_.cell_shape, def_.refinement),
+                   def_.crack, rng_.get());
   const ClusterGeometry &geometry = particle.geometry;
   result_.shape = shape;
   result_.diameter_m = def_.diameter_m;

@@ -30,6 +30,7 @@ struct CrushTestDef {
   std::string shape = "c"; ///< cluster shape name, or "mixed" (uniform over a-d)
   CellShape cell_shape = CellShape::hexagon;
   double diameter_m = 0.018;      ///< D; paper 1.8 cm
+  int refinement = 1;             ///< cells k times smaller than the paper's (about k^2 as many)
   bool random_orientation = true; ///< uniform resting angle; else orientation_deg
   double orientation_deg = 0.0;
   BondStiffness bond;                    ///< kn = ks = 1.5e8 N/m

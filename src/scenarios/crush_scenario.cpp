@@ -30,6 +30,10 @@ std::vector<ParamSpec> crushParams() {
       choiceParam("particle.cell_shape", "cell shape", toString(d.cell_shape), {"hexagon", "disk"}),
       numberParam("particle.diameter_m", "m", "particle diameter D (61-cell patch: 9 cells across)",
                   d.diameter_m, 1e-4, 10.0),
+      integerParam("particle.refinement",
+                   "cells k times smaller at the same D and outline (about k^2 as many; 1: the "
+                   "paper's 61-cell patch)",
+                   d.refinement, 1, 8),
       flagParam("particle.random_orientation", "random initial angle", d.random_orientation),
       numberParam("particle.orientation_deg", "deg", "initial angle if not random",
                   d.orientation_deg, -360.0, 360.0),
@@ -377,6 +381,7 @@ CrushTestDef crushTestDef(const ParamSet &p) {
   d.shape = p.text("particle.shape");
   parseCellShape(p.text("particle.cell_shape"), d.cell_shape);
   d.diameter_m = p.number("particle.diameter_m");
+  d.refinement = int(p.integer("particle.refinement"));
   d.random_orientation = p.flag("particle.random_orientation");
   d.orientation_deg = p.number("particle.orientation_deg");
   d.world.density_kg_per_m3 = p.number("particle.density_kg_per_m3");

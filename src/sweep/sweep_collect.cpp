@@ -37,11 +37,14 @@ const std::vector<FigureSource> &figureSources() {
       {"failures", "summary.json", ""},
       {"hardin_Br", "summary.json", "/psd/breakage/hardin_Br"},
       {"end_time_s", "summary.json", "/end_time_s"},
+      {"particles", "summary.json", "/particles"},
+      {"preparation_porosity", "summary.json", "/preparation_porosity"},
       {"weibull_m", "weibull.json", "/m"},
       {"weibull_sigma0_Pa", "weibull.json", "/sigma0_Pa"},
       {"weibull_m_plate_distance", "weibull.json", "/plate_distance/m"}, // Eq. 12, plate distance
       {"weibull_sigma0_plate_distance_Pa", "weibull.json", "/plate_distance/sigma0_Pa"},
       {"wall_time_s", "manifest.json", "/wall_time_s"},
+      {"peak_memory_bytes", "manifest.json", "/peak_memory_bytes"},
   };
   return sources;
 }
