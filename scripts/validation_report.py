@@ -60,6 +60,7 @@ FACTORS = [
 ]
 SPECIMENS = {"oedometer_small.toml": "60 x 60 mm, 5-10 mm grading",
              "oedometer_120mm.toml": "120 x 120 mm, 5-40 mm grading, the issue's reduced specimen"}
+SPECIMEN_SHORT = {"oedometer_small.toml": "60 mm", "oedometer_120mm.toml": "120 mm"}.get(SPECIMEN, SPECIMEN)
 # Candidate parameters for the lambda_t calibration, probed at one corner each
 # (the baseline is the other): (key, corner, lower bound, upper bound).
 CANDIDATES = [
@@ -944,7 +945,7 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
     if base:
         bm = num(base["lambda_t_paper_t1_mean"])
         out.append(f"**lambda_t at 1.14 MPa is {bm / target:.1f} times the paper's** (baseline {fmt(bm)}, "
-                   f"Table 2 {fmt(target)}; small specimen, fast profile). Factors measured:")
+                   f"Table 2 {fmt(target)}; {SPECIMEN_SHORT}, default profile). Factors measured:")
         moved, not_moved = [], []
         for name, text, _ in FACTORS[1:]:
             r, z = ratio_z(groups.get((name, 1.14e6)), base)
@@ -1017,11 +1018,9 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                        f"{fl[hi] / fl[lo]:.0f}-fold ({fmt(fl[lo])} to {fmt(fl[hi])}) but the creep strain only "
                        f"{cs[hi] / cs[lo]:.1f}-fold, because the strain per failure falls from {fmt(spf[lo])} to "
                        f"{fmt(spf[hi])}, and the e-folds ln(t2/t1) grow from {ef[lo]:.1f} to {ef[hi]:.1f}, which "
-                       "divides lambda_t further. So in this 60 mm specimen each of the few failures at low stress "
-                       "moves the platen by a large step, within fewer e-folds of time: that keeps lambda_t high at "
-                       "low stress and b low. Why a failure moves the platen more at low stress (fewer load-bearing "
-                       "chains to take over, a looser packing) is not measured here; the 120 mm specimen's b is "
-                       "below (3 stresses, 3 seeds).")
+                       f"divides lambda_t further. So in the {SPECIMEN_SHORT} specimen each failure at low stress "
+                       "moves the platen by a larger step, within fewer e-folds of time: that keeps lambda_t high at "
+                       "low stress and b low. The 200 mm specimen's b is in section 2b.")
         if cal:
             pf = read_csv(OUT / "prediction" / "sweep_fits.csv")
             if pf:
@@ -1038,10 +1037,11 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
         ib, cb = num(base.get("instantaneous_strain_mean")), num(base.get("creep_strain_mean"))
         neg = [c for c in read_csv(OUT / "factors" / "sweep_cases.csv")
                if c["group"] == ge["group"] and c["status"] == "complete" and (num(c["creep_strain"]) or 0) < 0]
-        out.append(f"**Instantaneous against creep strain**: rigid only the instantaneous strain is {fmt(ib)} and the "
-                   f"creep strain {fmt(cb)} (ratio {fmt(ib / cb if cb else None)}); with the elastic part "
-                   f"{fmt(ie)} and {fmt(ce)} (ratio {fmt(ie / ce if ce else None)}). The paper has the instantaneous "
-                   "part much larger than the creep part; the elastic strain gives that, but "
+        out.append(f"**Instantaneous against creep strain**: with the contacts' compression (soft contacts, rigid "
+                   f"cells) the instantaneous strain is {fmt(ib)} and the creep strain {fmt(cb)} (ratio "
+                   f"{fmt(ib / cb if cb else None)}); with the bonds' elastic part added {fmt(ie)} and {fmt(ce)} "
+                   f"(ratio {fmt(ie / ce if ce else None)}). The paper has the instantaneous part much larger than "
+                   "the creep part; "
                    + (f"in {len(neg)} of {int(num(ge['creep_strain_count']) or 0)} seeds the creep strain is negative "
                       "(the elastic part falls during creep by more than the rigid part grows): " if neg else "")
                    + ("its creep part is negative: the Clapeyron elastic strain falls as bonds break "
@@ -1070,6 +1070,20 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                    "crushing test runs\" and `../shared/DESIGN.md` put it on how the particle rests between the "
                    "platens (random orientation, rigid cells) and on the scatter of the elastic shortening.")
         out.append(crush_extra)
+        refined = read_csv(OUT / "crush_refined" / "sweep_groups.csv")
+        if refined:
+            parts = []
+            for k, gs in [(1, cg)] + [(k, [g for g in refined if num(g.get("particle.refinement")) == k])
+                                      for k in CRUSH_REFINEMENTS]:
+                t = crush_trends(gs)
+                ref = next((g for g in gs if num(g["crack.A"]) == 0.5 and num(g["crack.s"]) == 0.1), None)
+                ref_s = next((g for g in gs if num(g["crack.A"]) == 0.1 and num(g["crack.s"]) == 0.05), None)
+                if t and ref:
+                    parts.append(f"k = {k}: m {ms(ref, 'weibull_m_plate_distance', 2)} at A 0.5, s 0.1 and "
+                                 f"{ms(ref_s, 'weibull_m_plate_distance', 2)} at A 0.1, s 0.05, "
+                                 f"sigma_0 {num(ref['weibull_sigma0_plate_distance_Pa_mean']) / 1e6:.0f} MPa, "
+                                 f"d m/dA {t['weibull_m_plate_distance'][0]:+.2f}, d m/ds {t['weibull_m_plate_distance'][1]:+.2f}")
+            out.append("\x00Resolution (plate distance): " + "; ".join(parts) + ".")
     if size_rows:
         seeds = {}
         for r in size_rows:
@@ -1088,12 +1102,19 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                        "the plate distance sigma_0 does not follow d^-0.5 (the contact springs, kn fixed per metre, "
                        "shorten small particles relatively more), see the table.")
     lg = read_csv(OUT / "large" / "sweep_groups.csv")
+    ps = read_csv(OUT / "paper_specimen" / "sweep_groups.csv")
     if lg and base and num(lg[0].get("lambda_t_paper_t1_mean")):
         lm = num(lg[0]["lambda_t_paper_t1_mean"])
-        out.append(f"**Specimen size**: on the 120 mm specimen (5-40 mm) the baseline's lambda_t_paper_t1 is {fmt(lm)} "
-                   f"({int(num(lg[0]['lambda_t_paper_t1_count']) or 0)} seeds), {lm / target:.1f} times the paper's "
-                   f"and {lm / num(base['lambda_t_paper_t1_mean']):.2f} times the small specimen's: the excess is "
-                   + ("not an artefact of the small specimen." if lm / target > 2 else "smaller on the larger specimen."))
+        text = (f"**Specimen size**: on the 200 mm specimen (5-40 mm) the baseline's lambda_t_paper_t1 is {fmt(lm)} "
+                f"({int(num(lg[0]['lambda_t_paper_t1_count']) or 0)} seeds), {lm / target:.1f} times the paper's "
+                f"and {lm / num(base['lambda_t_paper_t1_mean']):.2f} times the {SPECIMEN_SHORT} specimen's"
+                + (": the excess is not an artefact of the reduced specimen." if lm / target > 2 else "."))
+        if ps and num(ps[0].get("lambda_t_paper_t1_mean")):
+            pm = num(ps[0]["lambda_t_paper_t1_mean"])
+            text += (f" The paper's specimen ({ms(ps[0], 'particles', 3)} clusters at porosity "
+                     f"{ms(ps[0], 'preparation_porosity')}) gives {fmt(pm)}, {pm / lm:.2f} times the deposited "
+                     f"specimen's and {pm / target:.1f} times the paper's.")
+        out.append(text)
     pg = read_csv(OUT / "prediction" / "sweep_groups.csv")
     if cal and pg:
         parts = []
@@ -1122,16 +1143,14 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
     lbf = read_csv(OUT / "large_b" / "sweep_fits.csv")
     if lbf:
         f = lbf[0]
-        out.append(f"**b on the 120 mm specimen**: {float(f['b']):.2f} ({float(f['b_low']):.2f} to "
-                   f"{float(f['b_high']):.2f}), against the paper's {b_paper:.2f}"
-                   + (": flat there too." if float(f['b_high']) < b_paper else
-                      ": a little steeper than the small specimen's, but with 3 stresses and 3 seeds the interval "
-                      "holds both the paper's b and a flat law."))
-    out.append("**Not measured here**: the paper's specimen (550 clusters, porosity 0.33, 200 mm) and the factor "
-               "study on the 120 mm specimen of the issue (budget); the paper's creep curves (Figs. 10, 15, 21), which are not "
-               "digitised, so instantaneous strain, clusters broken and B_r have no paper number to stand beside; "
-               "whether the fast profile's extra failures bias any factor differently from the baseline (it is the "
-               "same profile in every row but the reference one).")
+        out.append(f"**b on the 200 mm specimen**: {float(f['b']):.2f} ({float(f['b_low']):.2f} to "
+                   f"{float(f['b_high']):.2f}, R^2 {float(f['r_squared']):.2f}), against the paper's {b_paper:.2f}"
+                   + (": flat there too, with the interval below the paper's b." if float(f['b_high']) < b_paper else
+                      ": the interval holds the paper's b." if float(f['b_low']) <= b_paper else
+                      ": steeper than the paper's."))
+    out.append("**Not measured here**: the paper's creep curves (Figs. 10, 15, 21), which are not digitised, so "
+               "instantaneous strain, clusters broken and B_r have no paper number to stand beside; the factors "
+               "on the 200 mm specimen (only the baseline and the paper's specimen ran there).")
     return out
 
 
