@@ -26,10 +26,9 @@
 #                  of the factors whose lambda_t at 1.14 MPa differs from the
 #                  baseline's by a factor of 1.5 or by 2 se, the B_MAX
 #                  (default 1) cheapest; the baseline runs all seven stresses)
-#   LARGE_SEEDS    seeds of the baseline on the paper's 200 mm specimen at
-#                  1.14 MPa (default 5; about 1.5 minutes each; 0 skips it)
-#   LARGE_B_SEEDS  seeds per stress of the 200 mm baseline at the seven
-#                  stresses, for its b (default 3; the costliest stage)
+#   LARGE_B_SEEDS  seeds per stress of the baseline on the paper's 200 mm
+#                  specimen size at the seven stresses, for its lambda_t and b
+#                  (default 3; 1.5-4 minutes a run; the costliest stage)
 #   PAPER_SEEDS    seeds of the paper's specimen (oedometer_paper_specimen.toml)
 #                  at 1.14 MPa (default 3; 0 skips it)
 #   SPECIMEN       scenario of the factor study (default oedometer_120mm.toml)
@@ -51,7 +50,6 @@ PRED_SEEDS=${PRED_SEEDS:-5}
 CAL_SEEDS=${CAL_SEEDS:-2}
 REF_SEEDS=${REF_SEEDS:-5}
 B_MAX=${B_MAX:-1}
-LARGE_SEEDS=${LARGE_SEEDS:-5}
 LARGE_B_SEEDS=${LARGE_B_SEEDS:-3}
 PAPER_SEEDS=${PAPER_SEEDS:-3}
 JOBS=${JOBS:-1}
@@ -59,7 +57,7 @@ CRUSH_SEEDS=${CRUSH_SEEDS:-5}
 SPECIMEN=${SPECIMEN:-oedometer_120mm.toml}
 PY=/usr/bin/python3
 HELPER="$PY $ROOT/scripts/validation_report.py"
-export ROOT OUT ROCKCREEP BUILD_DIR JOBS SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX LARGE_SEEDS LARGE_B_SEEDS PAPER_SEEDS CRUSH_SEEDS SPECIMEN
+export ROOT OUT ROCKCREEP BUILD_DIR JOBS SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX LARGE_B_SEEDS PAPER_SEEDS CRUSH_SEEDS SPECIMEN
 
 [ -x "$ROCKCREEP" ] || { echo "validate.sh: no program at $ROCKCREEP (build first)" >&2; exit 2; }
 start=$(date +%s)
@@ -118,6 +116,14 @@ factor_cases() {
 log "factor study at 1.14 MPa"
 factor_cases 1.14e6
 
+# b2. The baseline on the paper's 200 mm specimen size at the seven stresses
+# (LARGE_B_SEEDS seeds; 0: skipped): its lambda_t and b, the central result.
+if [ "$LARGE_B_SEEDS" -gt 0 ]; then
+  log "200 mm specimen, b of the baseline"
+  "$ROCKCREEP" sweep "$OUT/study/large_b.toml" --out "$OUT/large_b" --jobs "$JOBS" --quiet || true
+  "$ROCKCREEP" sweep "$OUT/study/large_b.toml" --out "$OUT/large_b" --collect > "$OUT/large_b_collect.log" 2>&1 || true
+fi
+
 # c. Calibration on lambda_t at 1.14 MPa: corner probe of the candidate
 # parameters, calibration of the one that reaches the target, prediction.
 log "calibration: corner probe"
@@ -146,15 +152,7 @@ factor_cases 0.54e6 1.94e6
 log "factor study: reference tolerances at 1.14 MPa"
 factor_cases 1.14e6 --reference
 
-# e. The baseline on the paper's 200 mm specimen (5-40 mm grading), 1.14 MPa,
-# LARGE_SEEDS seeds (0: skipped): whether the factor study's lambda_t holds.
-if [ "$LARGE_SEEDS" -gt 0 ]; then
-  log "200 mm specimen, baseline at 1.14 MPa"
-  "$ROCKCREEP" sweep "$OUT/study/large.toml" --out "$OUT/large" --jobs "$JOBS" --quiet || true
-  "$ROCKCREEP" sweep "$OUT/study/large.toml" --out "$OUT/large" --collect > "$OUT/large_collect.log" 2>&1 || true
-fi
-
-# e2. The paper's specimen (550 clusters, porosity 0.33; PAPER_SEEDS seeds at
+# e. The paper's specimen (550 clusters, porosity 0.33; PAPER_SEEDS seeds at
 # 1.14 MPa, 0: skipped) against the 200 mm baseline: the specimen factor.
 if [ "$PAPER_SEEDS" -gt 0 ]; then
   log "the paper's specimen at 1.14 MPa"
@@ -166,14 +164,6 @@ fi
 log "closed-form checks"
 ctest --test-dir "$BUILD_DIR" -R "$($HELPER ctest-regex)" --output-on-failure \
   > "$OUT/ctest.log" 2>&1 || true
-
-# g. b of the baseline on the 200 mm specimen (the seven stresses,
-# LARGE_B_SEEDS seeds; 0: skipped): the costliest stage, last.
-if [ "$LARGE_B_SEEDS" -gt 0 ]; then
-  log "200 mm specimen, b of the baseline"
-  "$ROCKCREEP" sweep "$OUT/study/large_b.toml" --out "$OUT/large_b" --jobs "$JOBS" --quiet || true
-  "$ROCKCREEP" sweep "$OUT/study/large_b.toml" --out "$OUT/large_b" --collect > "$OUT/large_b_collect.log" 2>&1 || true
-fi
 
 # 5. The report.
 end=$(date +%s)

@@ -32,7 +32,6 @@ CAL_SEEDS = int(os.environ.get("CAL_SEEDS", "2"))
 CRUSH_SEEDS = int(os.environ.get("CRUSH_SEEDS", "5"))
 REF_SEEDS = int(os.environ.get("REF_SEEDS", "5"))
 B_MAX = int(os.environ.get("B_MAX", "1"))
-LARGE_SEEDS = int(os.environ.get("LARGE_SEEDS", "5"))
 LARGE_B_SEEDS = int(os.environ.get("LARGE_B_SEEDS", "3"))
 PAPER_SEEDS = int(os.environ.get("PAPER_SEEDS", "3"))
 SPECIMEN = os.environ.get("SPECIMEN", "oedometer_120mm.toml")
@@ -170,6 +169,11 @@ def factor_groups():
     return by
 
 
+def large_groups():
+    """The baseline on the 200 mm specimen at 1.14 MPa: that group of the b sweep."""
+    return [g for g in read_csv(OUT / "large_b" / "sweep_groups.csv") if num(g.get("test.stress_Pa")) == 1.14e6]
+
+
 def factor_keys():
     keys = []
     for _, _, sets in FACTORS:
@@ -194,9 +198,6 @@ def stage_base():
     write(STUDY / "corners.toml", sweep_text(
         SPECIMEN, CAL_SEEDS, {**QUIET_OEDO, **BASE, "test.stress_Pa": 1.14e6}, rows=corner_rows,
         comment="corner probe of the lambda_t calibration candidates"))
-    write(STUDY / "large.toml", sweep_text(
-        "oedometer_creep.toml", max(LARGE_SEEDS, 1), {**QUIET_OEDO, **BASE, "test.stress_Pa": 1.14e6},
-        comment="the baseline on the paper's 200 mm specimen size (5-40 mm grading) at 1.14 MPa"))
     write(STUDY / "large_b.toml", sweep_text(
         "oedometer_creep.toml", max(LARGE_B_SEEDS, 1), {**QUIET_OEDO, **BASE},
         vary={"test.stress_Pa": ALL_STRESSES},
@@ -489,8 +490,8 @@ def cmd_report():
             f"({wall_total / 60:.1f} min wall, {JOBS} run(s) at a time); "
             f"the {runs_count} complete runs it used took {runs_wall:.0f} s ({runs_wall / 60:.1f} min) by their manifests")
     add(f"- specimen of the factor study: `scenarios/{SPECIMEN}` ({SPECIMENS.get(SPECIMEN, 'see the file')}); "
-        f"the baseline was also run on the paper's 200 mm specimen size ({LARGE_SEEDS} seeds at 1.14 MPa, "
-        f"{LARGE_B_SEEDS} per stress at the seven stresses for its b) and on the paper's specimen "
+        f"the baseline was also run on the paper's 200 mm specimen size ({LARGE_B_SEEDS} seeds per stress at "
+        f"the seven stresses) and on the paper's specimen "
         f"({PAPER_SEEDS} seeds; section 2b)")
     add(f"- seeds: {SEEDS} per factor point (the reference-tolerance row: {REF_SEEDS}), {CAL_SEEDS} per calibration "
         f"evaluation, {PRED_SEEDS} per predicted stress, {CRUSH_SEEDS} batches of 30 particles per crushing point; "
@@ -637,10 +638,10 @@ def cmd_report():
 
     # ---- 2b the 200 mm specimen and the paper's
     specimen_rows = [(f"{SPECIMENS.get(SPECIMEN, SPECIMEN)} (factor study baseline)", base)]
-    lg = read_csv(OUT / "large" / "sweep_groups.csv")
+    lg = large_groups()
     ps = read_csv(OUT / "paper_specimen" / "sweep_groups.csv")
     if lg:
-        shutil.copy(OUT / "large" / "sweep_groups.csv", csvdir / "large_groups.csv")
+        write_csv(csvdir / "large_groups.csv", lg)
         specimen_rows.append(("200 x 200 mm, 5-40 mm, deposited (`oedometer_creep.toml`)", lg[0]))
     if ps:
         shutil.copy(OUT / "paper_specimen" / "sweep_groups.csv", csvdir / "paper_specimen_groups.csv")
@@ -1101,7 +1102,7 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                        f"{sum(float(r['m']) for r in size_rows) / len(size_rows):.1f} and {-3 / m_:.1f} here. With "
                        "the plate distance sigma_0 does not follow d^-0.5 (the contact springs, kn fixed per metre, "
                        "shorten small particles relatively more), see the table.")
-    lg = read_csv(OUT / "large" / "sweep_groups.csv")
+    lg = large_groups()
     ps = read_csv(OUT / "paper_specimen" / "sweep_groups.csv")
     if lg and base and num(lg[0].get("lambda_t_paper_t1_mean")):
         lm = num(lg[0]["lambda_t_paper_t1_mean"])
