@@ -96,8 +96,8 @@ fi
 
 # Order of work: the cheap and the central parts first, so that a run cut
 # short by its time still has them (the report marks what is missing).
-# a. Crushing statistics (Figs. 6-8): A x s grid, the size series, and the grid
-# with finer cells (resolution).
+# a. Crushing statistics (Figs. 6-8): A x s grid, the size series, the grid
+# with finer cells (resolution) and with one resting angle (orientation).
 log "crushing"
 "$ROCKCREEP" sweep "$OUT/study/crush_grid.toml" --out "$OUT/crush_grid" --jobs "$JOBS" --quiet || true
 "$ROCKCREEP" sweep "$OUT/study/crush_grid.toml" --out "$OUT/crush_grid" --collect > "$OUT/crush_grid_collect.log" 2>&1 || true
@@ -105,6 +105,8 @@ log "crushing"
 "$ROCKCREEP" sweep "$OUT/study/crush_size.toml" --out "$OUT/crush_size" --collect > "$OUT/crush_size_collect.log" 2>&1 || true
 "$ROCKCREEP" sweep "$OUT/study/crush_refined.toml" --out "$OUT/crush_refined" --jobs "$JOBS" --quiet || true
 "$ROCKCREEP" sweep "$OUT/study/crush_refined.toml" --out "$OUT/crush_refined" --collect > "$OUT/crush_refined_collect.log" 2>&1 || true
+"$ROCKCREEP" sweep "$OUT/study/crush_fixed.toml" --out "$OUT/crush_fixed" --jobs "$JOBS" --quiet || true
+"$ROCKCREEP" sweep "$OUT/study/crush_fixed.toml" --out "$OUT/crush_fixed" --collect > "$OUT/crush_fixed_collect.log" 2>&1 || true
 
 # b. Factor study: every factor at 1.14 MPa (the chosen cases, JOBS at a time,
 # as a Slurm array would run them; the reference-tolerance row last).

@@ -212,6 +212,10 @@ def stage_base():
         "single_particle_crush.toml", CRUSH_SEEDS, QUIET_CRUSH,
         vary={"particle.refinement": CRUSH_REFINEMENTS, "crack.A": CRUSH_A, "crack.s": CRUSH_S},
         comment="crushing: the A x s grid with cells 2 and 3 times smaller at the same D (resolution)"))
+    write(STUDY / "crush_fixed.toml", sweep_text(
+        "single_particle_crush.toml", CRUSH_SEEDS, {**QUIET_CRUSH, "particle.random_orientation": False},
+        vary={"crack.A": CRUSH_A, "crack.s": CRUSH_S},
+        comment="crushing: the A x s grid with every particle resting at the same angle (0 deg)"))
     write(STUDY / "crush_size.toml", sweep_text(
         "single_particle_size_series.toml", CRUSH_SEEDS, QUIET_CRUSH, vary={"particle.shape": ["c"]},
         comment="crushing: size effect (Fig. 8), shape c, A 0.5, s 0.1"))
@@ -787,26 +791,39 @@ def cmd_report():
         m, sd = num(g.get(f"{key}_mean")), num(g.get(f"{key}_sd"))
         return f"{m / 1e6:.1f} ± {sd / 1e6:.1f}" if m is not None and sd is not None else "n/a"
 
-    for g in cg:
-        a, s = num(g["crack.A"]), num(g["crack.s"])
-        add(f"| {a:g} | {s:g} | {mpa(g, 'weibull_sigma0_plate_distance_Pa')} | {ms(g, 'weibull_m_plate_distance')} | "
-            f"{mpa(g, 'weibull_sigma0_Pa')} | {ms(g, 'weibull_m')} | {crush_m.get((a, s), '')} |")
-    add("")
-    trends = crush_trends(cg)
-    if trends:
-        add("Trends over the grid (least-squares slopes of the seed means, per unit of A or s, averaged over the other "
-            "parameter's values):")
+    def grid_tables(groups, what):
+        for g in groups:
+            a, s = num(g["crack.A"]), num(g["crack.s"])
+            add(f"| {a:g} | {s:g} | {mpa(g, 'weibull_sigma0_plate_distance_Pa')} | {ms(g, 'weibull_m_plate_distance')} | "
+                f"{mpa(g, 'weibull_sigma0_Pa')} | {ms(g, 'weibull_m')} | {crush_m.get((a, s), '')} |")
         add("")
-        add("| quantity | d/dA | d/ds | paper |")
-        add("| --- | --- | --- | --- |")
-        for q, label, paper_txt in [("weibull_sigma0_plate_distance_Pa", "sigma_0 plate (MPa)", "d/dA < 0, d/ds ~ 0"),
-                                    ("weibull_sigma0_Pa", "sigma_0 rigid (MPa)", "d/dA < 0, d/ds ~ 0"),
-                                    ("weibull_m_plate_distance", "m plate", "d/dA > 0, d/ds < 0"),
-                                    ("weibull_m", "m rigid", "d/dA > 0, d/ds < 0")]:
-            ta, ts = trends[q]
-            sc = 1e-6 if "sigma0" in q else 1
-            add(f"| {label} | {ta * sc:+.3g} | {ts * sc:+.3g} | {paper_txt} |")
+        t = crush_trends(groups)
+        if t:
+            add(f"Trends over {what} (least-squares slopes of the seed means, per unit of A or s, averaged over the "
+                "other parameter's values):")
+            add("")
+            add("| quantity | d/dA | d/ds | paper |")
+            add("| --- | --- | --- | --- |")
+            for q, label, paper_txt in [("weibull_sigma0_plate_distance_Pa", "sigma_0 plate (MPa)", "d/dA < 0, d/ds ~ 0"),
+                                        ("weibull_sigma0_Pa", "sigma_0 rigid (MPa)", "d/dA < 0, d/ds ~ 0"),
+                                        ("weibull_m_plate_distance", "m plate", "d/dA > 0, d/ds < 0"),
+                                        ("weibull_m", "m rigid", "d/dA > 0, d/ds < 0")]:
+                ta, ts = t[q]
+                sc = 1e-6 if "sigma0" in q else 1
+                add(f"| {label} | {ta * sc:+.3g} | {ts * sc:+.3g} | {paper_txt} |")
+            add("")
+        return t
+
+    trends = grid_tables(cg, "the grid")
+    fixed = read_csv(OUT / "crush_fixed" / "sweep_groups.csv")
+    if fixed:
+        shutil.copy(OUT / "crush_fixed" / "sweep_groups.csv", csvdir / "crush_fixed_groups.csv")
+        add("One resting angle (`OUTDIR/study/crush_fixed.toml`: the same grid with `particle.random_orientation = "
+            "false`, every particle at 0 deg, so only the virtual cracks differ between the 30 particles of a batch):")
         add("")
+        add("| A | s | sigma_0 plate (MPa) | m plate | sigma_0 rigid gap (MPa) | m rigid gap | paper m |")
+        add("| --- | --- | --- | --- | --- | --- | --- |")
+        grid_tables(fixed, "the grid at one resting angle")
     refined = read_csv(OUT / "crush_refined" / "sweep_groups.csv")
     if refined:
         shutil.copy(OUT / "crush_refined" / "sweep_groups.csv", csvdir / "crush_refined_groups.csv")
@@ -1067,9 +1084,7 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                    f"{'as' if sa < 0 else 'unlike'} the paper, and moves by {ss / 1e6:+.3g} MPa per unit s. "
                    f"m (plate distance) ranges {min(ms_):.2f}-{max(ms_):.2f} over the grid against the paper's 5.7 "
                    f"at A 0.5, s 0.1 and 3.7 at A 0.1, s 0.05; its slope on A is {ta:+.3g}, on s {ts:+.3g} "
-                   "(the paper: rising with A, falling with s). Why m is low is not measured here; README \"How a "
-                   "crushing test runs\" and `../shared/DESIGN.md` put it on how the particle rests between the "
-                   "platens (random orientation, rigid cells) and on the scatter of the elastic shortening.")
+                   "(the paper: rising with A, falling with s)." + orientation_text())
         out.append(crush_extra)
         refined = read_csv(OUT / "crush_refined" / "sweep_groups.csv")
         if refined:
@@ -1153,6 +1168,27 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                "instantaneous strain, clusters broken and B_r have no paper number to stand beside; the factors "
                "on the 200 mm specimen (only the baseline and the paper's specimen ran there).")
     return out
+
+
+def orientation_text():
+    """What one resting angle does to m (the crush_fixed grid against the random-angle grid)."""
+    fixed = read_csv(OUT / "crush_fixed" / "sweep_groups.csv")
+    grid = read_csv(OUT / "crush_grid" / "sweep_groups.csv")
+
+    def at(groups, a, s_):
+        return next((g for g in groups if num(g["crack.A"]) == a and num(g["crack.s"]) == s_), None)
+    f, r = at(fixed, 0.5, 0.1), at(grid, 0.5, 0.1)
+    if not f or not r:
+        return " Why m is low is not measured here."
+    t = crush_trends(fixed)
+    return (f" **Why m is low: the resting angle.** With every particle at one angle, m at A 0.5, s 0.1 is "
+            f"{ms(f, 'weibull_m_plate_distance', 2)} (plate distance) and {ms(f, 'weibull_m', 2)} (rigid gap), "
+            f"against {ms(r, 'weibull_m_plate_distance', 2)} and {ms(r, 'weibull_m', 2)} at random angles and the "
+            "paper's 5.7: the angle at which a particle rests sets where the platens load it, and that scatters "
+            "the strength more than the virtual cracks do. At one angle m moves with A by "
+            f"{t['weibull_m_plate_distance'][0]:+.2f} per unit A and with s by {t['weibull_m_plate_distance'][1]:+.2f} "
+            "per unit s (plate distance; the paper: rising with A, falling with s). The paper does not say how its "
+            "30 particles rest; its m matches one resting angle, not random ones.")
 
 
 def ctest_regex():
