@@ -107,6 +107,8 @@ log "crushing"
 "$ROCKCREEP" sweep "$OUT/study/crush_refined.toml" --out "$OUT/crush_refined" --collect > "$OUT/crush_refined_collect.log" 2>&1 || true
 "$ROCKCREEP" sweep "$OUT/study/crush_fixed.toml" --out "$OUT/crush_fixed" --jobs "$JOBS" --quiet || true
 "$ROCKCREEP" sweep "$OUT/study/crush_fixed.toml" --out "$OUT/crush_fixed" --collect > "$OUT/crush_fixed_collect.log" 2>&1 || true
+"$ROCKCREEP" sweep "$OUT/study/crush_angles.toml" --out "$OUT/crush_angles" --jobs "$JOBS" --quiet || true
+"$ROCKCREEP" sweep "$OUT/study/crush_angles.toml" --out "$OUT/crush_angles" --collect > "$OUT/crush_angles_collect.log" 2>&1 || true
 
 # b. Factor study: every factor at 1.14 MPa (the chosen cases, JOBS at a time,
 # as a Slurm array would run them; the reference-tolerance row last).

@@ -73,6 +73,7 @@ CTEST_SUITES = ["StressIntensity", "Mts", "Charles", "CreepClock", "CrackLength"
                 "PowerLawFit", "LogTimeSlope", "Oedometer.StrainIsRigidPlusElastic", "QuasiStatic"]
 CRUSH_A = [0.1, 0.3, 0.5, 0.7]
 CRUSH_S = [0.05, 0.1, 0.2]
+CRUSH_ANGLES = [0, 30, 60, 90]  # particle.orientation_deg of the resting-angle series
 CRUSH_REFINEMENTS = [2, 3]  # particle.refinement of the resolution study (1 is the grid)
 
 
@@ -216,6 +217,10 @@ def stage_base():
         "single_particle_crush.toml", CRUSH_SEEDS, {**QUIET_CRUSH, "particle.random_orientation": False},
         vary={"crack.A": CRUSH_A, "crack.s": CRUSH_S},
         comment="crushing: the A x s grid with every particle resting at the same angle (0 deg)"))
+    write(STUDY / "crush_angles.toml", sweep_text(
+        "single_particle_crush.toml", CRUSH_SEEDS, {**QUIET_CRUSH, "particle.random_orientation": False},
+        vary={"particle.orientation_deg": CRUSH_ANGLES},
+        comment="crushing: A 0.5, s 0.1 at one resting angle each, several angles"))
     write(STUDY / "crush_size.toml", sweep_text(
         "single_particle_size_series.toml", CRUSH_SEEDS, QUIET_CRUSH, vary={"particle.shape": ["c"]},
         comment="crushing: size effect (Fig. 8), shape c, A 0.5, s 0.1"))
@@ -824,6 +829,18 @@ def cmd_report():
         add("| A | s | sigma_0 plate (MPa) | m plate | sigma_0 rigid gap (MPa) | m rigid gap | paper m |")
         add("| --- | --- | --- | --- | --- | --- | --- |")
         grid_tables(fixed, "the grid at one resting angle")
+    angles = read_csv(OUT / "crush_angles" / "sweep_groups.csv")
+    if angles:
+        shutil.copy(OUT / "crush_angles" / "sweep_groups.csv", csvdir / "crush_angles_groups.csv")
+        add("Resting angle series (`OUTDIR/study/crush_angles.toml`: A 0.5, s 0.1, every particle of a batch at the "
+            "same angle):")
+        add("")
+        add("| angle (deg) | sigma_0 plate (MPa) | m plate | sigma_0 rigid gap (MPa) | m rigid gap |")
+        add("| --- | --- | --- | --- | --- |")
+        for g in angles:
+            add(f"| {num(g['particle.orientation_deg']):g} | {mpa(g, 'weibull_sigma0_plate_distance_Pa')} | "
+                f"{ms(g, 'weibull_m_plate_distance')} | {mpa(g, 'weibull_sigma0_Pa')} | {ms(g, 'weibull_m')} |")
+        add("")
     refined = read_csv(OUT / "crush_refined" / "sweep_groups.csv")
     if refined:
         shutil.copy(OUT / "crush_refined" / "sweep_groups.csv", csvdir / "crush_refined_groups.csv")
@@ -1171,9 +1188,11 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
 
 
 def orientation_text():
-    """What one resting angle does to m (the crush_fixed grid against the random-angle grid)."""
+    """What one resting angle does to m (the crush_fixed grid and the angle series
+    against the random-angle grid)."""
     fixed = read_csv(OUT / "crush_fixed" / "sweep_groups.csv")
     grid = read_csv(OUT / "crush_grid" / "sweep_groups.csv")
+    angles = read_csv(OUT / "crush_angles" / "sweep_groups.csv")
 
     def at(groups, a, s_):
         return next((g for g in groups if num(g["crack.A"]) == a and num(g["crack.s"]) == s_), None)
@@ -1181,14 +1200,20 @@ def orientation_text():
     if not f or not r:
         return " Why m is low is not measured here."
     t = crush_trends(fixed)
-    return (f" **Why m is low: the resting angle.** With every particle at one angle, m at A 0.5, s 0.1 is "
+    text = (f" **Why m is low: the resting angle.** With every particle at 0 deg, m at A 0.5, s 0.1 is "
             f"{ms(f, 'weibull_m_plate_distance', 2)} (plate distance) and {ms(f, 'weibull_m', 2)} (rigid gap), "
             f"against {ms(r, 'weibull_m_plate_distance', 2)} and {ms(r, 'weibull_m', 2)} at random angles and the "
-            "paper's 5.7: the angle at which a particle rests sets where the platens load it, and that scatters "
-            "the strength more than the virtual cracks do. At one angle m moves with A by "
-            f"{t['weibull_m_plate_distance'][0]:+.2f} per unit A and with s by {t['weibull_m_plate_distance'][1]:+.2f} "
-            "per unit s (plate distance; the paper: rising with A, falling with s). The paper does not say how its "
-            "30 particles rest; its m matches one resting angle, not random ones.")
+            "paper's 5.7: where the platens load a particle scatters its strength more than its virtual cracks do. "
+            f"At 0 deg m (plate distance) moves with A by {t['weibull_m_plate_distance'][0]:+.2f} per unit A and "
+            f"with s by {t['weibull_m_plate_distance'][1]:+.2f} per unit s, the paper's trends (rising with A, "
+            "falling with s).")
+    if angles:
+        text += (" At other single angles (A 0.5, s 0.1): " + ", ".join(
+            f"{num(g['particle.orientation_deg']):g} deg m {fmt(num(g['weibull_m_plate_distance_mean']), 2)} (plate) / "
+            f"{fmt(num(g['weibull_m_mean']), 2)} (rigid), sigma_0 {num(g['weibull_sigma0_plate_distance_Pa_mean']) / 1e6:.0f} MPa"
+            for g in angles) + ". The paper does not say how its particles rest; its m is that of particles "
+            "resting alike, not at random angles.")
+    return text
 
 
 def ctest_regex():
