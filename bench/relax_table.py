@@ -54,7 +54,27 @@ def run_figures(run):
         figures["no_settle_share"] = relax["no_settle"] / relax["events"]
     for t in LOG_TIMES_S:
         figures[f"creep_strain_at_1e{int(math.log10(t))}s"] = creep_strain_at(rows, t)
+    figures.update(stage_times(summary.get("run_time_s", {}), manifest))
+    if "peak_memory_bytes" in manifest:
+        figures["peak_memory_MB"] = manifest["peak_memory_bytes"] / 1e6
     return figures
+
+
+def stage_times(times, manifest):
+    """Wall time by stage, s. `equilibration` is every settle: the loading, the
+    relaxations after failures and a deposit's settle, which `preparation` also
+    holds: loading_s is what remains, where a deposit less the preparation's
+    time outside its settle (specimen generation), so slightly low."""
+    stages = {"preparation_s": "preparation", "equilibration_s": "equilibration",
+              "relaxations_s": "relaxations_after_failures"}
+    out = {name: times[key] for name, key in stages.items() if key in times}
+    if len(out) == len(stages):
+        parameters = manifest.get("parameters", {})
+        deposited = (parameters.get("sample.preparation", "deposit") == "deposit"
+                     and not parameters.get("sample.specimen_in"))
+        out["loading_s"] = (out["equilibration_s"] - out["relaxations_s"]
+                            - (out["preparation_s"] if deposited else 0.0))
+    return out
 
 
 def mean_se(values):
