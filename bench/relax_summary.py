@@ -67,7 +67,8 @@ DEFECT_STRESS_PA = 1.14e6
 Z_METRICS = ["failures", "creep_strain", "lambda_t", "clusters_broken", "hardin_Br",
              "instantaneous_strain"]
 MEAN_METRICS = ["wall_s", "preparation_s", "loading_s", "relaxations_s", "steps_per_failure",
-                "failures", "peak_memory_MB", "creep_strain", "lambda_t"]
+                "failures", "equilibria_at_step_cap", "peak_memory_MB", "creep_strain",
+                "lambda_t"]
 COLUMNS = (["setting", "specimen", "stress_MPa", "seeds", "reference"] + MEAN_METRICS
            + ["defect_median_pct", "defect_max_pct"] + [f"z_{m}" for m in Z_METRICS]
            + ["weld_step_cost_x_compound", "weld_bond_force_rms_error_pct", "load", "source",

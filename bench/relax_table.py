@@ -55,6 +55,8 @@ def run_figures(run):
     for t in LOG_TIMES_S:
         figures[f"creep_strain_at_1e{int(math.log10(t))}s"] = creep_strain_at(rows, t)
     figures.update(stage_times(summary.get("run_time_s", {}), manifest))
+    if "equilibria_at_step_cap" in summary:
+        figures["equilibria_at_step_cap"] = summary["equilibria_at_step_cap"]
     if "peak_memory_bytes" in manifest:
         figures["peak_memory_MB"] = manifest["peak_memory_bytes"] / 1e6
     return figures
