@@ -1,56 +1,88 @@
-#!/usr/bin/env python3
-"""Run time against error of the relaxation profiles (issue 9): Box2D steps
-per failure (the machine-independent cost; ensemble mean) against the
-equilibrium defect (median over failures of the median relative change of
-K_e of the top 1 % cracks when the reference settle continues the state,
-from defect CSVs) and against the ensemble bias of lambda_t (z).
+#!/usr/bin/python3
+"""Run time against error of every relaxation setting (issue 9), Box2D's and
+the soft contacts', from bench/results/relax_summary.csv (bench/relax_summary.py):
+steps or iterations per failure (the load-free cost) against the equilibrium
+defect (median over failures of the top 1 % K_e change, %; rows with a defect
+probe) and against the ensemble bias of lambda_t (z against the row's own
+reference; references at 0, hollow). matplotlib is installed for the system
+python only, so run it with /usr/bin/python3 (not the pyenv python3 on PATH):
 
-    python3 bench/relax_figure.py ENSEMBLE_CSV OUT.png PROFILE=DEFECT_CSV ...
+    /usr/bin/python3 bench/relax_figure.py [SUMMARY_CSV [OUT.png]]
 """
-import csv
-import statistics
+import math
+import pathlib
+import re
 import sys
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from defect_table import rows_of  # noqa: E402
+
+RESULTS = pathlib.Path(__file__).resolve().parent / "results"
+
+
+def number(row, column):
+    return float(row[column]) if row.get(column) not in (None, "", "nan") else math.nan
+
+
+def label(row, stress=True):
+    text = row["setting"] + (f", {float(row['stress_MPa']):g} MPa" if stress else "")
+    return text + (", 200 mm" if "200 mm" in row["specimen"] else "")
+
 
 def main():
-    ensemble_csv, out = sys.argv[1], sys.argv[2]
-    defects = dict(arg.split("=", 1) for arg in sys.argv[3:])
-    with open(ensemble_csv) as f:
-        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
-    # The stress with the most profiles measured.
-    counts = {}
+    summary = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else RESULTS / "relax_summary.csv"
+    out = sys.argv[2] if len(sys.argv) > 2 else RESULTS / "relax_time_vs_error.png"
+    header = summary.read_text().splitlines()[0]
+    machine = re.search(r"machine: ([^;]+)", header).group(1)
+    measured = re.search(r"measured ([^;]+)", header).group(1)
+    everything = rows_of(summary)
+    rows = [r for r in everything if not math.isnan(number(r, "steps_per_failure"))]
+    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 5.5))
+    right.axhspan(-2, 2, color="0.9", zorder=0, label="|z| < 2")
     for r in rows:
-        if r["metric"] == "steps_per_failure":
-            counts[float(r["stress_Pa"])] = counts.get(float(r["stress_Pa"]), 0) + 1
-    stress = max(counts, key=lambda s: (counts[s], -s))
-    def value(profile, metric, column="mean"):
-        for r in rows:
-            if (r["profile"], r["metric"], float(r["stress_Pa"])) == (profile, metric, stress):
-                return float(r[column])
-        return float("nan")
-    profiles = sorted({r["profile"] for r in rows})
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
-    right.axhspan(-2, 2, color="0.9", zorder=0)  # within 2 standard errors
-    for profile in profiles:
-        steps = value(profile, "steps_per_failure")
-        if profile in defects:
-            with open(defects[profile]) as f:
-                changes = [float(r["top1pct_Ke_change_median"]) for r in csv.DictReader(f)]
-            left.scatter(steps, 100 * statistics.median(changes), s=40)
-            left.annotate(profile, (steps, 100 * statistics.median(changes)))
-        z = value(profile, "lambda_t", "z_vs_reference")
-        right.scatter(steps, 0.0 if profile == "reference" else z, s=40)
-        right.annotate(profile, (steps, 0.0 if profile == "reference" else z))
-    left.set(xlabel="Box2D steps per failure", ylabel="top 1 % K_e change vs reference, %",
-             title="equilibrium defect (one run, every failure)")
-    right.set(xlabel="Box2D steps per failure", ylabel="lambda_t bias, z",
-              title=f"ensemble bias at {stress / 1e6:g} MPa")
-    fig.tight_layout()
+        soft = r["setting"].startswith(("default", "reference"))
+        color = "tab:blue" if soft else "tab:red"
+        steps = number(r, "steps_per_failure")
+        defect = number(r, "defect_median_pct")
+        if not math.isnan(defect):
+            left.scatter(steps, defect, color=color, s=30)
+            left.annotate(label(r, stress=False), (steps, defect), fontsize=7, xytext=(3, 3),
+                          textcoords="offset points")
+        reference = r["reference"] == "(the reference)"
+        z = 0.0 if reference else number(r, "z_lambda_t")
+        if not math.isnan(z):
+            right.scatter(steps, z, s=30, edgecolors=color,
+                          facecolors="none" if reference else color)
+            right.annotate(label(r), (steps, z), fontsize=7, rotation=-90 if reference else 0,
+                           xytext=(-3, -6) if reference else (3, 3), textcoords="offset points",
+                           va="top" if reference else "baseline")
+    for axis in (left, right):
+        axis.set_xscale("log")
+        axis.set_xlim(0.7 * axis.get_xlim()[0], 3 * axis.get_xlim()[1])
+        axis.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        axis.set_xlabel("Box2D steps (red) or FIRE iterations (blue, soft contacts) per failure")
+    left.set_yscale("log")
+    left.set(ylabel="top 1 % K_e change vs yardstick, median over failures, %",
+             title="equilibrium defect (one run, seed 1, 1.14 MPa)")
+    seeds = sorted(int(r["seeds"]) for r in rows if r["reference"])
+    right.set(ylabel="lambda_t bias, z vs own reference",
+              title=f"ensemble bias (oedometer_small, {seeds[0]}-{seeds[-1]} seeds)")
+    low, high = right.get_ylim()
+    right.set_ylim(min(low, -3), max(high, 3))
+    right.legend(loc="lower right", fontsize=8)
+    fig.suptitle(f"Relaxation settings, run time against error; {machine}; measured {measured}")
+    weld = next(r for r in everything if "weld" in r["setting"])
+    fig.text(0.01, 0.01, f"{machine}, {measured}. Wall times differ by machine load, so the "
+             "cost shown is steps or iterations (relax_summary.csv: wall time by stage, `load`, "
+             f"`source`). Not shown: weld-joint bonds, {weld['weld_step_cost_x_compound']} x the "
+             f"compound body's cost per step, bond forces {weld['weld_bond_force_rms_error_pct']} "
+             "% (RMS) off the elastic solve.", fontsize=8, wrap=True)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(out, dpi=120)
 
 
