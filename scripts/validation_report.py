@@ -695,6 +695,19 @@ def cmd_report():
             add(f"Eq. 15 fit (200 mm): {fit_text(f)}; the paper's scale 1: b = {b_paper:.2f}; Eq. 16 at d_max 40 mm: "
                 f"b = {eq16(0.04)[1]:.2f}.")
             add("")
+        steps = creep_steps(OUT / "large_b")
+        if steps:
+            write_csv(csvdir / "large_b_creep_steps.csv", steps)
+            add("Where the creep strain comes from (200 mm, per stress over its seeds; a step is the strain increment "
+                "of one creep.csv row after loading, i.e. one failure and its relaxation):")
+            add("")
+            add("| stress (MPa) | seeds | failures per seed | creep strain per seed | strain per step, median | "
+                "share of the 3 largest steps per seed | share of the largest 10 % |")
+            add("| --- | --- | --- | --- | --- | --- | --- |")
+            for r in steps:
+                add(f"| {r['stress_MPa']:.2f} | {r['seeds']} | {r['steps_per_seed']:.0f} | {fmt(r['creep_strain_per_seed'])} | "
+                    f"{fmt(r['median_step'], 2)} | {r['share_top3_per_seed']:.2f} | {r['share_top10pct']:.2f} |")
+            add("")
 
     # ---- 3 calibration
     add("## 3. Calibration at 1.14 MPa and prediction of the other stresses")
@@ -1181,9 +1194,52 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                    + (": flat there too, with the interval below the paper's b." if float(f['b_high']) < b_paper else
                       ": the interval holds the paper's b." if float(f['b_low']) <= b_paper else
                       ": steeper than the paper's."))
+        steps = creep_steps(OUT / "large_b")
+        if len(steps) >= 2:
+            lo, hi = steps[0], steps[-1]
+            out.append(f"\x00Measured cause: from {lo['stress_MPa']:.2f} to {hi['stress_MPa']:.2f} MPa the failures per "
+                       f"seed grow {hi['steps_per_seed'] / lo['steps_per_seed']:.1f}-fold ({lo['steps_per_seed']:.0f} to "
+                       f"{hi['steps_per_seed']:.0f}) but the creep strain per seed "
+                       f"{hi['creep_strain_per_seed'] / lo['creep_strain_per_seed']:.1f}-fold ({fmt(lo['creep_strain_per_seed'])} "
+                       f"to {fmt(hi['creep_strain_per_seed'])}; "
+                       + ", ".join(f"{r['stress_MPa']:.2f}: {fmt(r['creep_strain_per_seed'])}" for r in steps) +
+                       f"): the median step shrinks from {fmt(lo['median_step'], 2)} to {fmt(hi['median_step'], 2)}, and at "
+                       f"every stress the largest 10 % of the steps carry "
+                       f"{min(r['share_top10pct'] for r in steps):.0%}-{max(r['share_top10pct'] for r in steps):.0%} of the "
+                       "creep strain. The creep strain is a few large rearrangements of the packing whose size does not "
+                       "grow with stress; the extra failures at higher stress add small steps. Why the paper's "
+                       "rearrangements grow with stress and ours do not is not measured here.")
     out.append("**Not measured here**: the paper's creep curves (Figs. 10, 15, 21), which are not digitised, so "
                "instantaneous strain, clusters broken and B_r have no paper number to stand beside; the factors "
                "on the 200 mm specimen (only the baseline and the paper's specimen ran there).")
+    return out
+
+
+def creep_steps(sweep_dir):
+    """Per stress of a sweep: how the creep strain splits over its steps (the
+    creep.csv rows after loading), over the complete seeds."""
+    by_stress = {}
+    for run in sorted(sweep_dir.glob("*/summary.json")):
+        rows = read_csv(run.parent / "creep.csv")
+        m = re.search(r"stress_Pa-(\d+)", run.parent.name)
+        if not rows or not m:
+            continue
+        # from the end of the t = 0 cascade (the instantaneous strain) on
+        start = max(i for i, r in enumerate(rows) if float(r["time_s"]) == 0.0)
+        strains = [float(r["axial_strain"]) for r in rows[start:]]
+        steps = [b - a for a, b in zip(strains, strains[1:])]
+        by_stress.setdefault(float(m.group(1)), []).append(steps)
+    out = []
+    for stress, runs in sorted(by_stress.items()):
+        every = sorted((x for steps in runs for x in steps), reverse=True)
+        total = sum(every)
+        if not every or total <= 0:
+            continue
+        top3 = sum(sum(sorted(steps, reverse=True)[:3]) for steps in runs)
+        out.append({"stress_MPa": stress / 1e6, "seeds": len(runs), "steps_per_seed": len(every) / len(runs),
+                    "creep_strain_per_seed": total / len(runs), "median_step": every[len(every) // 2],
+                    "share_top3_per_seed": top3 / total,
+                    "share_top10pct": sum(every[:max(1, len(every) // 10)]) / total})
     return out
 
 
