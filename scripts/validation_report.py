@@ -548,7 +548,7 @@ def cmd_report():
     add("## 2. Factor study (1.14 MPa; b over 0.54-1.94 MPa)")
     add("")
     add("One factor at a time against the baseline, `rockcreep sweep` of `OUTDIR/study/factors.toml` "
-        "(rows x the seven stresses x seeds; only the cases named here run, one at a time with `--case`), "
+        "(rows x the seven stresses x seeds; only the cases named here run, JOBS at a time with `--case`), "
         "collected with `--collect`. "
         f"Every factor ran at 1.14 MPa; the baseline at "
         + ", ".join(f"{st / 1e6:.2f}" for st in STRESSES if groups.get(("baseline", st)) and num(groups[("baseline", st)].get("complete")))
@@ -561,10 +561,9 @@ def cmd_report():
            f"{', '.join(fmt(c) for c, _ in b_qualified()[B_MAX:])} failures per run at 1.14 MPa)" if b_qualified()[B_MAX:] else "")
         + ". "
         "b is the collected Eq. 15 fit (weighted by the seed standard errors, 95 % interval) of `lambda_t` "
-        "(Eq. 14, t1 = first subcritical failure) on the group means. Strains are rigid rearrangement unless "
-        "the row says elastic. Closed-crack models exist (`crack.closed`) and are in the table; the specimen "
-        "factor (the paper's specimen, `oedometer_paper_specimen.toml`, 200 mm) was not run: one run takes "
-        "longer than the whole budget.")
+        "(Eq. 14, t1 = first subcritical failure) on the group means. Strains are the rearrangement of rigid "
+        "cells plus the contacts' compression (soft contacts), and the bonds' elastic part where the row says "
+        "elastic. The specimen factor (the paper's specimen, 200 mm) is in section 2b.")
     add("")
     add("| factor | lambda_t_paper_t1 | lambda_t_fitted_window | ratio to baseline (z) | b (95 %) | instantaneous strain | creep strain | clusters broken | Hardin B_r | failures |")
     add("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
@@ -639,7 +638,7 @@ def cmd_report():
         ie, ce = num(ge.get("instantaneous_strain_mean")), num(ge.get("creep_strain_mean"))
         ib, cb = num(base.get("instantaneous_strain_mean")), num(base.get("creep_strain_mean"))
         fe, fb = num(ge.get("failures_mean")), num(base.get("failures_mean"))
-        add(f"Instantaneous to creep strain, 1.14 MPa: rigid only {fmt(ib)} / {fmt(cb)} = {fmt(ib / cb if cb else None)}; "
+        add(f"Instantaneous to creep strain, 1.14 MPa: rigid cells on soft contacts {fmt(ib)} / {fmt(cb)} = {fmt(ib / cb if cb else None)}; "
             f"with the elastic part {fmt(ie)} / {fmt(ce)} = {fmt(ie / ce if ce else None)}. "
             f"The elastic row is the same trajectory as the baseline (only `axial_strain` differs): "
             f"failures {fmt(fe)} against {fmt(fb)} (means).")
