@@ -17,7 +17,9 @@
 #   BUILD_DIR      the build directory for the ctest subset (default build)
 #   SEEDS          seeds per factor point (default 5)
 #   PRED_SEEDS     seeds per stress of the calibrated prediction (default 5)
-#   CAL_SEEDS      seeds per calibration evaluation and corner (default 2)
+#   CAL_SEEDS      seeds per calibration evaluation and corner (default 4)
+#   CAL_SPECIMEN   scenario of the calibration and its prediction (default
+#                  oedometer_small.toml: a third of the 120 mm one's scatter)
 #   REF_SEEDS      seeds of the reference-tolerance row (default 5)
 #   JOBS           runs at a time (default 1; wall times are then per run on
 #                  a machine shared with the other runs)
@@ -47,7 +49,8 @@ ROCKCREEP=${ROCKCREEP:-$ROOT/build/rockcreep}
 BUILD_DIR=${BUILD_DIR:-$ROOT/build}
 SEEDS=${SEEDS:-5}
 PRED_SEEDS=${PRED_SEEDS:-5}
-CAL_SEEDS=${CAL_SEEDS:-2}
+CAL_SEEDS=${CAL_SEEDS:-4}
+CAL_SPECIMEN=${CAL_SPECIMEN:-oedometer_small.toml}
 REF_SEEDS=${REF_SEEDS:-5}
 B_MAX=${B_MAX:-1}
 LARGE_B_SEEDS=${LARGE_B_SEEDS:-3}
@@ -57,7 +60,7 @@ CRUSH_SEEDS=${CRUSH_SEEDS:-5}
 SPECIMEN=${SPECIMEN:-oedometer_120mm.toml}
 PY=/usr/bin/python3
 HELPER="$PY $ROOT/scripts/validation_report.py"
-export ROOT OUT ROCKCREEP BUILD_DIR JOBS SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX LARGE_B_SEEDS PAPER_SEEDS CRUSH_SEEDS SPECIMEN
+export ROOT OUT ROCKCREEP BUILD_DIR JOBS SEEDS PRED_SEEDS CAL_SEEDS REF_SEEDS B_MAX LARGE_B_SEEDS PAPER_SEEDS CRUSH_SEEDS SPECIMEN CAL_SPECIMEN
 
 [ -x "$ROCKCREEP" ] || { echo "validate.sh: no program at $ROCKCREEP (build first)" >&2; exit 2; }
 start=$(date +%s)

@@ -28,7 +28,7 @@ OUT = pathlib.Path(os.environ.get("OUT", "runs/validation"))
 ROCKCREEP = os.environ.get("ROCKCREEP", str(ROOT / "build" / "rockcreep"))
 SEEDS = int(os.environ.get("SEEDS", "5"))
 PRED_SEEDS = int(os.environ.get("PRED_SEEDS", "5"))
-CAL_SEEDS = int(os.environ.get("CAL_SEEDS", "2"))
+CAL_SEEDS = int(os.environ.get("CAL_SEEDS", "4"))
 CRUSH_SEEDS = int(os.environ.get("CRUSH_SEEDS", "5"))
 REF_SEEDS = int(os.environ.get("REF_SEEDS", "5"))
 B_MAX = int(os.environ.get("B_MAX", "1"))
@@ -59,6 +59,10 @@ FACTORS = [
 ]
 SPECIMENS = {"oedometer_small.toml": "60 x 60 mm, 5-10 mm grading",
              "oedometer_120mm.toml": "120 x 120 mm, 5-40 mm grading, the issue's reduced specimen"}
+# The calibration's specimen: the 60 mm one by default, whose seed scatter is a
+# third of the 120 mm one's (coefficient of variation of lambda_t 0.4 against 1.2).
+CAL_SPECIMEN = os.environ.get("CAL_SPECIMEN", "oedometer_small.toml")
+CAL_BASELINE = {"crack.n": 25}  # the corner probe's baseline row: today's value, named
 SPECIMEN_SHORT = {"oedometer_small.toml": "60 mm", "oedometer_120mm.toml": "120 mm"}.get(SPECIMEN, SPECIMEN)
 # Candidate parameters for the lambda_t calibration, probed at one corner each
 # (the baseline is the other): (key, corner, lower bound, upper bound).
@@ -145,6 +149,12 @@ def num(x):
         return None
 
 
+def calibration_baseline():
+    """The corner probe's baseline group (today's parameters on CAL_SPECIMEN)."""
+    key, value = next(iter(CAL_BASELINE.items()))
+    return next((g for g in read_csv(OUT / "corners" / "sweep_groups.csv") if num(g.get(key)) == value), None)
+
+
 def corner_results():
     """Per candidate: mean and se of lambda_t_paper_t1 at its corner (corner sweep)."""
     groups = read_csv(OUT / "corners" / "sweep_groups.csv")
@@ -195,9 +205,9 @@ def stage_base():
     write(STUDY / "factors.toml", sweep_text(
         SPECIMEN, SEEDS, QUIET_OEDO, rows=rows, vary={"test.stress_Pa": STRESSES},
         comment="factor study: one factor at a time, three stresses (cases run selectively by validate.sh)"))
-    corner_rows = [{key: corner} for key, corner, *_ in CANDIDATES]
+    corner_rows = [dict(CAL_BASELINE)] + [{key: corner} for key, corner, *_ in CANDIDATES]
     write(STUDY / "corners.toml", sweep_text(
-        SPECIMEN, CAL_SEEDS, {**QUIET_OEDO, **BASE, "test.stress_Pa": 1.14e6}, rows=corner_rows,
+        CAL_SPECIMEN, CAL_SEEDS, {**QUIET_OEDO, **BASE, "test.stress_Pa": 1.14e6}, rows=corner_rows,
         comment="corner probe of the lambda_t calibration candidates"))
     write(STUDY / "large_b.toml", sweep_text(
         "oedometer_creep.toml", max(LARGE_B_SEEDS, 1), {**QUIET_OEDO, **BASE},
@@ -228,7 +238,7 @@ def stage_base():
 
 def chosen_candidate():
     """The first candidate whose corner brackets the target with the baseline."""
-    base = factor_groups().get(("baseline", 1.14e6))
+    base = calibration_baseline()
     corners = corner_results()
     target = target_lambda()
     base_mean = num(base["lambda_t_paper_t1_mean"]) if base else None
@@ -252,7 +262,7 @@ def stage_calibration():
     key, lo, hi = pick
     text = "\n".join([
         "# calibration of lambda_t (Eq. 14 as the paper words it) at 1.14 MPa to Table 2, scale 1",
-        f'scenario = "{ROOT / "scenarios" / SPECIMEN}"', f"seeds = {CAL_SEEDS}", "", "[set]",
+        f'scenario = "{ROOT / "scenarios" / CAL_SPECIMEN}"', f"seeds = {CAL_SEEDS}", "", "[set]",
         *[f"{k} = {toml_value(v)}" for k, v in {**QUIET_OEDO, **BASE, "test.stress_Pa": 1.14e6}.items()], "",
         "[[parameter]]", f'key = "{key}"', f"min = {lo!r}", f"max = {hi!r}", "",
         "[[target]]", 'quantity = "lambda_t_paper_t1"', f"value = {target_lambda():.4g}", f'parameter = "{key}"', "",
@@ -275,7 +285,7 @@ def stage_prediction():
     par = cal["parameters"][0]
     fitted = float(f"{par['fitted']:.3g}")
     write(path, sweep_text(
-        SPECIMEN, PRED_SEEDS, {**QUIET_OEDO, **BASE, par["key"]: fitted}, vary={"test.stress_Pa": ALL_STRESSES},
+        CAL_SPECIMEN, PRED_SEEDS, {**QUIET_OEDO, **BASE, par["key"]: fitted}, vary={"test.stress_Pa": ALL_STRESSES},
         comment=f"prediction: {par['key']} calibrated at 1.14 MPa ({fitted}), the seven stress levels"))
 
 
@@ -712,15 +722,18 @@ def cmd_report():
     add("## 3. Calibration at 1.14 MPa and prediction of the other stresses")
     add("")
     corners = corner_results()
+    cal_base = calibration_baseline()
     add(f"Target: lambda_t_paper_t1 = {fmt(target)} at 1.14 MPa (Table 2, DEM scale 1: "
-        f"{paper_fit()['a']:.3g} x 1.14^{b_paper:.3f}). Corner probe (`OUTDIR/study/corners.toml`, "
+        f"{paper_fit()['a']:.3g} x 1.14^{b_paper:.3f}). On `scenarios/{CAL_SPECIMEN}` "
+        f"({SPECIMENS.get(CAL_SPECIMEN, '')}; its seed scatter is smaller than the factor study's specimen's, "
+        "which a calibration with few seeds per evaluation needs). Corner probe (`OUTDIR/study/corners.toml`, "
         f"{CAL_SEEDS} seeds, default profile), each candidate at one end of its range, the baseline at the other:")
     add("")
     add("| parameter | baseline value | corner | lambda_t_paper_t1 at the corner | creep strain | failures | brackets the target |")
     add("| --- | --- | --- | --- | --- | --- | --- |")
     base_vals = {"crack.n": "25", "crack.threshold_Pa_sqrt_m": "1.5e5 (0.3 K_c)", "crack.A": "0.1"}
     corner_rows = []
-    bm = num(base.get("lambda_t_paper_t1_mean")) if base else None
+    bm = num(cal_base.get("lambda_t_paper_t1_mean")) if cal_base else None
     for key, corner, lo, hi in CANDIDATES:
         g = corners.get(key)
         m = num(g.get("lambda_t_paper_t1_mean")) if g else None
@@ -730,7 +743,7 @@ def cmd_report():
         corner_rows.append({"parameter": key, "corner": corner, "lambda_t_paper_t1_mean": m or "",
                             "lambda_t_paper_t1_sd": g.get("lambda_t_paper_t1_sd", "") if g else "",
                             "count": g.get("lambda_t_paper_t1_count", "") if g else "", "brackets": br})
-    add(f"| (baseline) | | | {ms(base, 'lambda_t_paper_t1')} | {ms(base, 'creep_strain')} | {ms(base, 'failures')} | |")
+    add(f"| (baseline) | | | {ms(cal_base, 'lambda_t_paper_t1')} | {ms(cal_base, 'creep_strain')} | {ms(cal_base, 'failures')} | |")
     add("")
     write_csv(csvdir / "calibration_corners.csv", corner_rows)
     cal = calibration_result()
@@ -1009,7 +1022,8 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                    "a factor of 1.5 is about what 5 seeds can resolve; none of the listed model choices brings "
                    f"lambda_t down by the factor {bm / target:.0f} needed." if bm else "")
         if corners:
-            bc, bfl = num(base.get("creep_strain_mean")), num(base.get("failures_mean"))
+            cal_base = calibration_baseline() or base
+            bc, bfl = num(cal_base.get("creep_strain_mean")), num(cal_base.get("failures_mean"))
             for key, corner, *_ in CANDIDATES:
                 g = corners.get(key)
                 if not g:
@@ -1028,9 +1042,9 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                            "(K_c/K_e)^n), so it is excluded as K_0 = 0.7 K_c excludes it; K_0's lambda_t is larger "
                            "only because with n = 25 those failures all happen within about a second, so "
                            "ln(t2/t1) is small.")
-            if gn and base:
-                rc = num(gn["creep_strain_mean"]) / num(base["creep_strain_mean"])
-                rl = num(gn["lambda_t_paper_t1_mean"]) / num(base["lambda_t_paper_t1_mean"])
+            if gn and cal_base:
+                rc = num(gn["creep_strain_mean"]) / num(cal_base["creep_strain_mean"])
+                rl = num(gn["lambda_t_paper_t1_mean"]) / num(cal_base["lambda_t_paper_t1_mean"])
                 out.append(f"\x00  At n = 100 the creep strain is {fmt(rc)} of the baseline's and lambda_t {fmt(rl)} of it: "
                            "the target is reached by removing most of the creep (the cracks that would fail within "
                            "1e10 s), not by spreading the same strain over more e-folds of time. crack.A at its "
