@@ -871,7 +871,7 @@ def cmd_report():
         shutil.copy(OUT / "crush_refined" / "sweep_groups.csv", csvdir / "crush_refined_groups.csv")
         add("Resolution (`OUTDIR/study/crush_refined.toml`: the same grid with `particle.refinement` k = "
             + ", ".join(str(k) for k in CRUSH_REFINEMENTS) + ", cells k times smaller at the same D and outline, "
-            "about k^2 times the cells; the crack lengths follow the bond width, l = alpha d, as in the paper). "
+            "about k^2 times the cells; the virtual cracks keep their length, l = alpha D). "
             "Means ± sd over the seeds, with k = 1 from the grid above:")
         add("")
         add("| k | cells (shape c) | A | s | sigma_0 plate (MPa) | m plate | sigma_0 rigid gap (MPa) | m rigid gap |")
