@@ -718,6 +718,19 @@ def cmd_report():
                     f"{fmt(r['median_step'], 2)} | {r['share_top3_per_seed']:.2f} | {r['share_top10pct']:.2f} |")
             add("")
 
+    growth = crack_growth(OUT / "large_b")
+    if growth:
+        write_csv(csvdir / "large_b_crack_growth.csv", growth)
+        add("Crack length at failure (200 mm, subcritical failures over the seeds; l = 2 a, D the particle's "
+            "diameter; the cracks are drawn with l/D in [0, A], A = 0.1):")
+        add("")
+        add("| stress (MPa) | failures | drawn l/D, median | l/D at failure, median | p90 | max | share grown past A D |")
+        add("| --- | --- | --- | --- | --- | --- | --- |")
+        for r in growth:
+            add(f"| {r['stress_MPa']:.2f} | {r['failures']} | {r['drawn_median']:.3f} | {r['median']:.3f} | "
+                f"{r['p90']:.2f} | {r['max']:.2f} | {r['share_past_A']:.2f} |")
+        add("")
+
     # ---- 3 calibration
     add("## 3. Calibration at 1.14 MPa and prediction of the other stresses")
     add("")
@@ -1222,6 +1235,16 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                        "creep strain. The creep strain is a few large rearrangements of the packing whose size does not "
                        "grow with stress; the extra failures at higher stress add small steps. Why the paper's "
                        "rearrangements grow with stress and ours do not is not measured here.")
+    growth = crack_growth(OUT / "large_b")
+    if growth:
+        out.append(f"**Cracks grow far past A**: at failure l/D has a median of "
+                   f"{min(r['median'] for r in growth):.2f}-{max(r['median'] for r in growth):.2f} and a maximum of "
+                   f"{max(r['max'] for r in growth):.2f} (drawn: median {growth[0]['drawn_median']:.3f}, at most A = 0.1), "
+                   f"and {min(r['share_past_A'] for r in growth):.0%}-{max(r['share_past_A'] for r in growth):.0%} of the "
+                   "subcritical failures came after the crack grew past A D (section 2b): K ~ sqrt(a) from K_e near K_0 "
+                   "needs up to (K_c/K_0)^2 = 11 times the drawn length. The paper's model does the same. A cap at A D "
+                   "would have arrested that share of the failures before they failed, so it would remove most of the "
+                   "creep, not adjust it (a first-order reading of these runs; no run with a cap was made).")
     out.append("**Not measured here**: the paper's creep curves (Figs. 10, 15, 21), which are not digitised, so "
                "instantaneous strain, clusters broken and B_r have no paper number to stand beside; the factors "
                "on the 200 mm specimen (only the baseline and the paper's specimen ran there).")
@@ -1253,6 +1276,31 @@ def creep_steps(sweep_dir):
                     "creep_strain_per_seed": total / len(runs), "median_step": every[len(every) // 2],
                     "share_top3_per_seed": top3 / total,
                     "share_top10pct": sum(every[:max(1, len(every) // 10)]) / total})
+    return out
+
+
+def crack_growth(sweep_dir, max_ratio_A=0.1):
+    """Per stress of a sweep: crack length over particle diameter, l/D, at the
+    subcritical failures (events.csv, specimen.json), and the share grown past A D."""
+    by_stress = {}
+    for run in sorted(sweep_dir.glob("*/summary.json")):
+        m = re.search(r"stress_Pa-(\d+)", run.parent.name)
+        if not m or not (run.parent / "specimen.json").exists():
+            continue
+        d = [p["diameter_m"] for p in json.loads((run.parent / "specimen.json").read_text())["particles"]]
+        rows = by_stress.setdefault(float(m.group(1)), [])
+        for e in read_csv(run.parent / "events.csv"):
+            if e["kind"] == "subcritical":
+                diameter = d[int(e["particle"])]
+                rows.append((2 * float(e["drawn_half_length_m"]) / diameter, 2 * float(e["half_length_m"]) / diameter))
+    out = []
+    for stress, rows in sorted(by_stress.items()):
+        grown = sorted(g for _, g in rows)
+        if grown:
+            out.append({"stress_MPa": stress / 1e6, "failures": len(rows),
+                        "drawn_median": sorted(a for a, _ in rows)[len(rows) // 2], "median": grown[len(grown) // 2],
+                        "p90": grown[int(0.9 * (len(grown) - 1))], "max": grown[-1],
+                        "share_past_A": sum(g > max_ratio_A for g in grown) / len(grown)})
     return out
 
 
