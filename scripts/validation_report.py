@@ -56,6 +56,8 @@ FACTORS = [
      {"numerics.profile": "reference"}),
     ("rigid_contacts", "`numerics.profile=fast` (Box2D's rigid contacts, min_energy bond loads: the earlier "
      "validation's baseline)", {"numerics.profile": "fast"}),
+    ("growth_cap", "`crack.max_grown_length_ratio=0.1` (a growing crack stops at l = A D; one that would reach "
+     "K_c only past it is arrested)", {**BASE, "crack.max_grown_length_ratio": 0.1}),
 ]
 SPECIMENS = {"oedometer_small.toml": "60 x 60 mm, 5-10 mm grading",
              "oedometer_120mm.toml": "120 x 120 mm, 5-40 mm grading, the issue's reduced specimen"}

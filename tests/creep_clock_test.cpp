@@ -88,3 +88,26 @@ TEST(CreepClock, SurvivorsGrowByTheExactFormula) {
   EXPECT_NEAR(cracks[0].half_length_m, expected, 1e-12 * expected);
   EXPECT_NEAR(cracks[0].equivalent_Pa_sqrt_m, 0.45e6 * std::sqrt(expected / 1.0e-3), 1e-6);
 }
+
+TEST(CreepClock, GrowthCapArrestsACrackThatReachesKcOnlyPastIt) {
+  // K ~ sqrt(a): a crack at K_e = 0.8 K_c reaches K_c at a / 0.64. A cap below
+  // that arrests it (no event, growth stops at the cap with K_e = 0.8 K_c
+  // sqrt(cap / a)); a cap beyond it changes nothing (relative 1e-12).
+  const CrackParams p = creepParams();
+  const double a = 1.0e-3, k = 0.4e6, critical_a = a / 0.64;
+  const std::vector<LoadedCrack> free = {{a, k}};
+  const double t_free = nextCreepJump(p, free).jump_s;
+  EXPECT_NEAR(t_free, closedFormTimeToCritical(p, a, k), 1e-9 * t_free);
+
+  std::vector<LoadedCrack> wide = {{a, k, 1.01 * critical_a}};
+  EXPECT_EQ(nextCreepJump(p, wide).crack, 0);
+  EXPECT_NEAR(nextCreepJump(p, wide).jump_s, t_free, 1e-12 * t_free);
+
+  std::vector<LoadedCrack> capped = {{a, k, 0.9 * critical_a}};
+  EXPECT_EQ(nextCreepJump(p, capped).crack, -1);
+  growCracks(p, capped, 0.999 * t_free); // long enough to pass the cap uncapped
+  EXPECT_DOUBLE_EQ(capped[0].half_length_m, 0.9 * critical_a);
+  EXPECT_NEAR(capped[0].equivalent_Pa_sqrt_m, k * std::sqrt(0.9 * critical_a / a), 1e-6);
+  EXPECT_LT(capped[0].equivalent_Pa_sqrt_m, p.toughness_Pa_sqrt_m);
+  EXPECT_EQ(nextCreepJump(p, capped).crack, -1); // still arrested
+}

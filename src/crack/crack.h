@@ -35,6 +35,10 @@ struct CrackParams {
   double charles_exponent_n = 25.0;      ///< n of Eq. 1; paper 25 (must be > 2)
   ClosedCrackModel closed_crack = ClosedCrackModel::dormant;
   double face_friction = 0.7; ///< mu of closed crack faces (shear_friction)
+  /// Creep only: the longest a growing crack gets, as l/d of its particle
+  /// (0: no cap, the paper's model). A crack that would reach K_c only past
+  /// it is arrested there and never fails.
+  double max_grown_length_ratio = 0.0;
 };
 
 /// Draws the half-length a = alpha d / 2 of one virtual crack, with

@@ -1,5 +1,6 @@
 #include "creep/creep_clock.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rc {
@@ -8,6 +9,9 @@ CreepJump nextCreepJump(const CrackParams &params, const std::vector<LoadedCrack
   CreepJump jump;
   for (int i = 0; i < int(cracks.size()); ++i) {
     if (classify(params, cracks[i].equivalent_Pa_sqrt_m) != CrackState::subcritical) continue;
+    const double to_critical = params.toughness_Pa_sqrt_m / cracks[i].equivalent_Pa_sqrt_m;
+    if (cracks[i].half_length_m * to_critical * to_critical > cracks[i].max_half_length_m)
+      continue; // K ~ sqrt(a): arrested at the cap below K_c
     const double t =
         timeToCritical_s(params, cracks[i].half_length_m, cracks[i].equivalent_Pa_sqrt_m);
     if (t < jump.jump_s) {
@@ -32,7 +36,8 @@ void growCracks(const CrackParams &params, std::vector<LoadedCrack> &cracks, dou
       continue;
     }
     const double grown =
-        grownHalfLength_m(params, crack.half_length_m, crack.equivalent_Pa_sqrt_m, jump_s);
+        std::min(grownHalfLength_m(params, crack.half_length_m, crack.equivalent_Pa_sqrt_m, jump_s),
+                 std::max(crack.max_half_length_m, crack.half_length_m));
     crack.equivalent_Pa_sqrt_m *= std::sqrt(grown / crack.half_length_m);
     crack.half_length_m = grown;
   }

@@ -15,6 +15,9 @@ namespace rc {
 struct LoadedCrack {
   double half_length_m = 0.0;
   double equivalent_Pa_sqrt_m = 0.0; ///< K_e at the current half-length
+  /// Growth stops here (CrackParams::max_grown_length_ratio); a crack whose
+  /// K_c lies beyond it never fails.
+  double max_half_length_m = std::numeric_limits<double>::infinity();
 };
 
 /// The next creep event among the cracks.
@@ -23,7 +26,8 @@ struct CreepJump {
   double jump_s = std::numeric_limits<double>::infinity(); ///< time until it fails
 };
 
-/// Smallest time to K_c over the subcritical cracks (K_0 <= K_e < K_c).
+/// Smallest time to K_c over the subcritical cracks (K_0 <= K_e < K_c) that
+/// reach K_c within their max_half_length_m.
 /// Critical cracks are the caller's to fail first; ties go to the lower index.
 CreepJump nextCreepJump(const CrackParams &params, const std::vector<LoadedCrack> &cracks);
 

@@ -27,6 +27,10 @@ std::vector<ParamSpec> crackParamSpecs(const CrackParams &c) {
                   {"dormant", "shear", "shear_friction"}),
       numberParam("crack.face_friction", "", "crack-face friction (shear_friction)",
                   c.face_friction, 0.0, 10.0),
+      numberParam("crack.max_grown_length_ratio", "",
+                  "creep: cap on a growing crack's l/D (0: none); cracks reaching K_c only past it "
+                  "are arrested",
+                  c.max_grown_length_ratio, 0.0, 100.0),
   };
 }
 
@@ -42,6 +46,7 @@ CrackParams crackParamsFrom(const ParamSet &p) {
   c.charles_exponent_n = p.number("crack.n");
   parseClosedCrackModel(p.text("crack.closed"), c.closed_crack);
   c.face_friction = p.number("crack.face_friction");
+  c.max_grown_length_ratio = p.number("crack.max_grown_length_ratio");
   if (c.threshold_Pa_sqrt_m > c.toughness_Pa_sqrt_m)
     throw ScenarioError(
         fmt::format("key 'crack.threshold_Pa_sqrt_m' ({:g} Pa m^0.5) must not exceed "

@@ -98,9 +98,7 @@ OedometerResult OedometerTest::runEvents(const std::string &vtk_dir) {
       if (hooks_.progress) hooks_.progress(result_);
       continue;
     }
-    std::vector<LoadedCrack> loaded;
-    for (const CrackEvaluation &c : cracks_)
-      loaded.push_back({c.half_length_m, c.mts.equivalent_Pa_sqrt_m});
+    std::vector<LoadedCrack> loaded = loadedCracks(cracks_);
     const CreepJump jump = nextCreepJump(def_.crack, loaded);
     const double remaining_s = def_.end_time_s - time_s_;
     const bool last = jump.crack < 0 || jump.jump_s >= remaining_s;
@@ -134,6 +132,20 @@ OedometerResult OedometerTest::runEvents(const std::string &vtk_dir) {
   result_.fragments_final = fragmentRecords(*world_);
   snapshot(vtk_dir, "final", time_s_);
   return result_;
+}
+
+std::vector<LoadedCrack>
+OedometerTest::loadedCracks(const std::vector<CrackEvaluation> &cracks) const {
+  const double ratio = def_.crack.max_grown_length_ratio;
+  std::vector<LoadedCrack> loaded;
+  loaded.reserve(cracks.size());
+  for (const CrackEvaluation &c : cracks) {
+    LoadedCrack crack{c.half_length_m, c.mts.equivalent_Pa_sqrt_m};
+    if (ratio > 0.0)
+      crack.max_half_length_m = 0.5 * ratio * world_->particle(c.particle).geometry.diameter_m;
+    loaded.push_back(crack);
+  }
+  return loaded;
 }
 
 void OedometerTest::fail(const CrackEvaluation &crack, double time_s, const char *kind) {

@@ -56,10 +56,7 @@ TopKeChange topKeChange(const std::vector<CrackEvaluation> &before,
 void OedometerTest::probeDefect(const RelaxReport &fast, double strain_before) {
   auto strain = [&] { return (result_.initial_height_m - gap_m()) / result_.initial_height_m; };
   auto nextLife_s = [&](const std::vector<CrackEvaluation> &cracks) {
-    std::vector<LoadedCrack> loaded;
-    for (const CrackEvaluation &c : cracks)
-      loaded.push_back({c.half_length_m, c.mts.equivalent_Pa_sqrt_m});
-    return nextCreepJump(def_.crack, loaded).jump_s;
+    return nextCreepJump(def_.crack, loadedCracks(cracks)).jump_s;
   };
   if (world_->contacts().empty()) return;
   const double strain_fast = strain();

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "bonds/bond_loads.h"
+#include "creep/creep_clock.h"
 #include "fracture/breakage.h"
 #include "record/pvd.h"
 #include "relax/relaxation.h"
@@ -69,6 +70,8 @@ private:
   long relaxAfterFailures();
   void probeDefect(const RelaxReport &fast, double strain_before);
   std::vector<CrackEvaluation> evaluate();
+  /// The cracks as the creep clock sees them, with the growth cap of their particle.
+  std::vector<LoadedCrack> loadedCracks(const std::vector<CrackEvaluation> &cracks) const;
   /// The platen's elastic displacement (down positive) under the given
   /// contact and bond forces, m (0 with elastic strain off).
   double platenElastic_m(const std::vector<ContactPoint> &contacts,
