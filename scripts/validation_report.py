@@ -1244,9 +1244,8 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                    f"{max(r['max'] for r in growth):.2f} (drawn: median {growth[0]['drawn_median']:.3f}, at most A = 0.1), "
                    f"and {min(r['share_past_A'] for r in growth):.0%}-{max(r['share_past_A'] for r in growth):.0%} of the "
                    "subcritical failures came after the crack grew past A D (section 2b): K ~ sqrt(a) from K_e near K_0 "
-                   "needs up to (K_c/K_0)^2 = 11 times the drawn length. The paper's model does the same. A cap at A D "
-                   "would have arrested that share of the failures before they failed, so it would remove most of the "
-                   "creep, not adjust it (a first-order reading of these runs; no run with a cap was made).")
+                   "needs up to (K_c/K_0)^2 = 11 times the drawn length. The paper's model does the same."
+                   + cap_text(groups.get(("growth_cap", 1.14e6)), base))
     out.append("**Not measured here**: the paper's creep curves (Figs. 10, 15, 21), which are not digitised, so "
                "instantaneous strain, clusters broken and B_r have no paper number to stand beside; the factors "
                "on the 200 mm specimen (only the baseline and the paper's specimen ran there).")
@@ -1304,6 +1303,18 @@ def crack_growth(sweep_dir, max_ratio_A=0.1):
                         "p90": grown[int(0.9 * (len(grown) - 1))], "max": grown[-1],
                         "share_past_A": sum(g > max_ratio_A for g in grown) / len(grown)})
     return out
+
+
+def cap_text(cap, base):
+    """What the growth cap at A D did in the factor study."""
+    if not cap or not base or not num(cap.get("creep_strain_mean")):
+        return " A cap at A D would arrest that share of the failures; it was not run."
+    return (f" With the growth capped at A D (factor `growth_cap`, {SPECIMEN_SHORT}, 1.14 MPa) the failures fall from "
+            f"{fmt(num(base['failures_mean']))} to {fmt(num(cap['failures_mean']))} per run and the creep strain from "
+            f"{fmt(num(base['creep_strain_mean']))} to {fmt(num(cap['creep_strain_mean']))}, and the runs end at "
+            f"{fmt(num(cap.get('end_time_s_mean')))} s on average (no crack left that can fail) instead of "
+            f"{fmt(num(base.get('end_time_s_mean')))} s: a cap removes most of the creep rather than adjusting it, so "
+            "the growth past A is what the model's creep is made of.")
 
 
 def orientation_text():
