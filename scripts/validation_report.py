@@ -514,7 +514,9 @@ def cmd_report():
         f"the baseline was also run on the paper's 200 mm specimen size ({LARGE_B_SEEDS} seeds per stress at "
         f"the seven stresses) and on the paper's specimen "
         f"({PAPER_SEEDS} seeds; section 2b)")
-    add(f"- seeds: {SEEDS} per factor point (the reference-tolerance row: {REF_SEEDS}), {CAL_SEEDS} per calibration "
+    ref_note = ("; fewer because its tolerance of 1e-4 is not always reachable: relaxations stall at the 100,000-"
+                "iteration cap, README \"Speed and accuracy\"" if REF_SEEDS < SEEDS else "")
+    add(f"- seeds: {SEEDS} per factor point (the reference-tolerance row: {REF_SEEDS}{ref_note}), {CAL_SEEDS} per calibration "
         f"evaluation, {PRED_SEEDS} per predicted stress, {CRUSH_SEEDS} batches of 30 particles per crushing point; "
         "± is the sample standard deviation over seeds, (n) the number of complete seeds")
     add("- equilibrium: today's default (`numerics.profile=default`: soft contacts brought to static equilibrium, "
@@ -567,8 +569,9 @@ def cmd_report():
         + f" MPa (for b), and 0.54 and "
         f"1.94 MPa as well for: {', '.join(n for n in bf if n != 'baseline') or 'none'}. "
         f"The factors whose lambda_t_paper_t1 at 1.14 MPa differs from the baseline's by a factor 1.5 or more or "
-        f"by 2 standard errors are {', '.join(n for _, n in b_qualified()) or 'none'}; of those the "
-        f"{B_MAX} cheapest (fewest failures per run) got a b, the rest was cut to fit the budget"
+        f"by 2 standard errors are {', '.join(n for _, n in b_qualified()) or 'none'}; of those "
+        + (f"the {B_MAX} cheapest (fewest failures per run) got a b, the rest" if B_MAX else "none got a b (B_MAX = 0)")
+        + " was cut to fit the budget"
         + (f" ({', '.join(n for _, n in b_qualified()[B_MAX:])}: "
            f"{', '.join(fmt(c) for c, _ in b_qualified()[B_MAX:])} failures per run at 1.14 MPa)" if b_qualified()[B_MAX:] else "")
         + ". "
@@ -1124,6 +1127,12 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                       "(README \"Elastic strain\"), not a physical creep, so lambda_t with elastic strain is not "
                       "comparable either." if ce is not None and ce < 0 else
                       "the elastic part also changes during creep (README \"Elastic strain\")."))
+        ps = read_csv(OUT / "paper_specimen" / "sweep_groups.csv")
+        if ps and num(ps[0].get("creep_strain_mean")):
+            ip, cp = num(ps[0]["instantaneous_strain_mean"]), num(ps[0]["creep_strain_mean"])
+            out[-1] += (f" The paper's specimen, compacted to porosity 0.33, has it the paper's way: instantaneous "
+                        f"{fmt(ip)} against creep {fmt(cp)} (ratio {fmt(ip / cp)}, section 2b): the loose packing "
+                        "compacts as the load comes on.")
     if trends:
         ta, ts = trends["weibull_m_plate_distance"]
         sa, ss = trends["weibull_sigma0_plate_distance_Pa"]
@@ -1209,9 +1218,9 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
                    else f"**Calibrated prediction** (`{cal['parameters'][0]['key']}` fitted at 1.14 MPa): ours / Table 2 "
                    "by stress (lambda_t_paper_t1 means): " + ", ".join(parts))
         if sparse:
-            out[-1] += ("; below that the runs have almost no failures (" + ", ".join(sparse) +
-                        "), so lambda_t is undefined for most seeds or set by one event, and the low-stress "
-                        "prediction is not tested by these runs.")
+            out[-1] += ("; the runs have almost no failures at " + ", ".join(sparse) + " (" +
+                        "the calibrated n arrests nearly every crack), so lambda_t is undefined for most seeds or set by "
+                        "one event there, and the prediction is not tested by these runs.")
         else:
             out[-1] += "."
     lbf = read_csv(OUT / "large_b" / "sweep_fits.csv")
@@ -1341,8 +1350,8 @@ def orientation_text():
         text += (" At other single angles (A 0.5, s 0.1): " + ", ".join(
             f"{num(g['particle.orientation_deg']):g} deg m {fmt(num(g['weibull_m_plate_distance_mean']), 2)} (plate) / "
             f"{fmt(num(g['weibull_m_mean']), 2)} (rigid), sigma_0 {num(g['weibull_sigma0_plate_distance_Pa_mean']) / 1e6:.0f} MPa"
-            for g in angles) + ". The paper does not say how its particles rest; its m is that of particles "
-            "resting alike, not at random angles.")
+            for g in angles) + ". The paper does not say how its particles rest; its 5.7 lies within what "
+            "particles resting alike give and far above what random angles give.")
     return text
 
 
