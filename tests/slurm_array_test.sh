@@ -109,12 +109,14 @@ ROCKCREEP="$bin" timeout 300 sbatch --wait --quiet --array=0-$((cases - 1)) \
 "$bin" sweep "$tmp/sweep.toml" --out "$tmp/local" --jobs 2 --quiet
 "$bin" sweep "$tmp/sweep.toml" --out "$tmp/local" --collect >/dev/null
 
-# The tables without the wall-time columns, and every case's results, identical.
+# The tables without the wall-time and peak-memory columns (the machine's, not
+# the run's), and every case's results, identical.
 /usr/bin/python3 - "$tmp/slurm" "$tmp/local" <<'PY'
 import csv, sys
 def table(path):
     rows = list(csv.reader(open(path)))
-    keep = [i for i, name in enumerate(rows[0]) if not name.startswith("wall_time_s")]
+    keep = [i for i, name in enumerate(rows[0])
+            if not name.startswith(("wall_time_s", "peak_memory_bytes"))]
     return [[row[i] for i in keep] for row in rows]
 for name in ("sweep_cases.csv", "sweep_groups.csv"):
     a, b = table(f"{sys.argv[1]}/{name}"), table(f"{sys.argv[2]}/{name}")
