@@ -13,6 +13,7 @@ report is read from the run directories, the collected sweep tables, the
 calibration's calibration.json, ctest's log and data/paper_results.toml.
 """
 import csv
+import functools
 import json
 import math
 import os
@@ -1261,6 +1262,7 @@ def disagreements(groups, base, fits, corners, cal, cg, trends, size_rows, d_max
     return out
 
 
+@functools.lru_cache(maxsize=None)  # the report and its disagreements both read it
 def creep_steps(sweep_dir):
     """Per stress of a sweep: how the creep strain splits over its steps (the
     creep.csv rows after loading), over the complete seeds."""
@@ -1289,6 +1291,7 @@ def creep_steps(sweep_dir):
     return out
 
 
+@functools.lru_cache(maxsize=None)  # the report and its disagreements both read it
 def crack_growth(sweep_dir, max_ratio_A=0.1):
     """Per stress of a sweep: crack length over particle diameter, l/D, at the
     subcritical failures (events.csv, specimen.json), and the share grown past A D."""
