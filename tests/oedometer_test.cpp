@@ -366,3 +366,52 @@ TEST(Oedometer, TargetPorositySameSeedSameSpecimen) {
     differs = a.fragments_prepared[i].centroid_m != c.fragments_prepared[i].centroid_m;
   EXPECT_TRUE(differs);
 }
+
+TEST(Oedometer, ScaledCopyIsTheOriginalWithEveryLengthScaled) {
+  // The paper's scale study: one specimen copied at scale 4. Same particles,
+  // cells and cracks, areas x 16 and the prepared height x 4; loaded to
+  // 1.14 MPa, the same strain and stress intensities x 2, crack by crack
+  // (K ~ F / sqrt(a), F ~ 4, a ~ 4), to 1e-9: a power of two scales every
+  // number exactly, so any length left unscaled would show. (At scale 3 the
+  // last bit of a position differs, and a packing amplifies that as it does
+  // any perturbation: a few 1e-3 in strain.) Without gravity: self-weight is
+  // the one load that does not scale with the contact forces (its share
+  // grows with the size, as in a real test).
+  const std::vector<std::string> copy = {"sample.scaled_copy=true", "test.max_events=1",
+                                         "sample.gravity_m_per_s2=0"};
+  std::vector<std::string> four = copy;
+  four.push_back("sample.scale=4");
+  const OedometerDef one_def = tinySpecimen(copy), four_def = tinySpecimen(four);
+  EXPECT_DOUBLE_EQ(four_def.copy_scale, 4.0);
+  const OedometerResult a = runOedometer(one_def, 5), b = runOedometer(four_def, 5);
+  ASSERT_EQ(a.particles, b.particles);
+  ASSERT_EQ(a.cells, b.cells);
+  EXPECT_NEAR(b.solid_area_m2, 16.0 * a.solid_area_m2, 1e-9 * b.solid_area_m2);
+  EXPECT_NEAR(b.initial_height_m, 4.0 * a.initial_height_m, 1e-9 * b.initial_height_m);
+  ASSERT_EQ(a.fragments_prepared.size(), b.fragments_prepared.size());
+  for (std::size_t i = 0; i < a.fragments_prepared.size(); ++i) {
+    const FragmentRecord &f = a.fragments_prepared[i], &g = b.fragments_prepared[i];
+    EXPECT_NEAR(g.area_m2, 16.0 * f.area_m2, 1e-9 * g.area_m2);
+    EXPECT_NEAR((g.centroid_m - 4.0 * f.centroid_m).norm(), 0.0, 1e-9 * b.initial_height_m);
+  }
+  ASSERT_FALSE(a.creep.empty());
+  ASSERT_FALSE(b.creep.empty());
+  EXPECT_EQ(a.creep.front().kind, "loading");
+  EXPECT_NEAR(b.creep.front().rigid_strain, a.creep.front().rigid_strain,
+              1e-9 * a.creep.front().rigid_strain);
+  const std::vector<BondLoadProbe> pa = probeBondLoads(one_def, 5, {1.14e6}, {one_def.bond_load},
+                                                       false),
+                                   pb = probeBondLoads(four_def, 5, {1.14e6},
+                                                       {four_def.bond_load}, false);
+  ASSERT_EQ(pa.front().equivalent_Pa_sqrt_m.size(), pb.front().equivalent_Pa_sqrt_m.size());
+  std::vector<std::size_t> order(pa.front().equivalent_Pa_sqrt_m.size());
+  std::iota(order.begin(), order.end(), 0);
+  const std::vector<double> &ka = pa.front().equivalent_Pa_sqrt_m,
+                            &kb = pb.front().equivalent_Pa_sqrt_m;
+  std::sort(order.begin(), order.end(), [&](auto i, auto j) { return ka[i] > ka[j]; });
+  for (std::size_t k = 0; k < std::max<std::size_t>(1, order.size() / 100); ++k)
+    EXPECT_NEAR(kb[order[k]], 2.0 * ka[order[k]], 1e-9 * kb[order[k]]);
+  // Without the copy, sample.scale = 4 deposits a new specimen: not this one.
+  const OedometerDef fresh_def = tinySpecimen({"sample.scale=4", "test.max_events=1"});
+  EXPECT_EQ(fresh_def.copy_scale, 0.0);
+}

@@ -222,6 +222,8 @@ QuasiStaticReport Relaxer::quasiStatic(RelaxReport &report, bool local) {
   def.collide_every = def_.quasi_static_collide_every;
   def.solver = def_.quasi_static_solver;
   def.affine = def_.quasi_static_affine;
+  def.carry_travel_m *= def_.length_scale;
+  def.max_step_m *= def_.length_scale;
   const QuasiStaticReport qs =
       relaxQuasiStatic(world_, def, {platen_.boundary, platen_.applied_force_N});
   checkStable();
@@ -238,6 +240,7 @@ void Relaxer::dampedDynamics(RelaxReport &report) {
   def.law = {def_.stiffness.normal_N_per_m, def_.stiffness.shear_N_per_m};
   def.stress_Pa = def_.stress_Pa;
   def.reference_height_m = platen_.reference_height_m;
+  def.carry_travel_m *= def_.length_scale;
   const DampedDynamicsReport dynamics =
       relaxDampedDynamics(world_, def, {platen_.boundary, platen_.applied_force_N, platen_.gap_m});
   checkStable();

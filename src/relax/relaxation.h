@@ -102,6 +102,9 @@ struct RelaxDef {
   int region_check_every = 25;           ///< steps between the neighbourhood's checks
   double region_motion_tolerance = 1e-5; ///< per step, relative to the reference length
   double reference_length_m = 1e-3;      ///< typically the smallest cell radius
+  /// Multiplies the solvers' lengths in metres (carry travel, Newton's step):
+  /// 1, or a scaled copy's scale, so that the copy relaxes as its original.
+  double length_scale = 1.0;
   double stress_Pa = 1e6;                ///< sets the imbalance scale
   ContactStiffness stiffness;            ///< of the min-energy solve
   /// Where every fragment centre must stay (the box of the scene); outside,

@@ -53,6 +53,13 @@ struct OedometerDef {
   Grading grading;          ///< by mass; default: data/grading_5_40mm.csv
   std::string specimen_in;  ///< a saved prepared specimen to start from (empty: draw and deposit)
   std::string specimen_out; ///< where to save the prepared specimen (empty: nowhere)
+  /// A scaled copy (the paper's Sect. 6): 0, the specimen is drawn and prepared
+  /// at this def's lengths; > 0, it is drawn and prepared at every length /
+  /// copy_scale (the same seed, the same specimen at every copy_scale) and then
+  /// copied with every length times copy_scale: positions, cells, cracks, the
+  /// box, and the numerical lengths (Box2D's unit, the platen's gap and side
+  /// clearance, the solvers' carry travel). Typically sample.scale, 1 to 12.
+  double copy_scale = 0.0;
   std::vector<std::string> shapes = {"a", "b", "c", "d"}; ///< equal shares by number
   CellShape cell_shape = CellShape::hexagon;
   double target_porosity = 0.33; ///< sets the solid area: (1 - n) W H

@@ -84,6 +84,12 @@ std::vector<ParamSpec> oedometerParams() {
           "a prepared specimen (specimen.json of an earlier run) to start from, relative to the "
           "scenario file; empty: draw and deposit a new one",
           "", {}),
+      flagParam("sample.scaled_copy",
+                "prepare the specimen at sample.scale = 1 and copy it with every length times "
+                "sample.scale (positions, cells, cracks, the box, Box2D's unit): every scale of "
+                "one seed is the same specimen, as the paper scales its sample 1 (Sect. 6); "
+                "false: draw and deposit at sample.scale",
+                false),
       integerParam("sample.max_cells",
                    "refuse a grading that would make more cells than this in the specimen "
                    "(memory, time; the default specimen has about 17,000)",
@@ -377,6 +383,14 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   for (double &size : d.grading.size_m) size *= scale;
   if (!p.text("sample.specimen_in").empty())
     d.specimen_in = resolveScenarioPath(scenario_file, p.text("sample.specimen_in"));
+  if (p.flag("sample.scaled_copy")) {
+    if (!d.specimen_in.empty())
+      throw ScenarioError(fmt::format(
+          "{}: keys 'sample.scaled_copy' and 'sample.specimen_in' exclude each other (a saved "
+          "specimen is used at its own size; expected one of them)",
+          p.origins({"sample.scaled_copy", "sample.specimen_in"})));
+    d.copy_scale = scale;
+  }
   d.shapes = splitList(p.text("sample.shapes"));
   for (const std::string &shape : d.shapes)
     if (std::find(clusterShapeNames().begin(), clusterShapeNames().end(), shape) ==

@@ -6,6 +6,7 @@
 #include "scenarios/specimen.h"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -25,7 +26,9 @@ void OedometerTest::build() {
   std::vector<PlacedParticle> particles;
   // region_height_m: top of the region the particles occupy; the platen starts 1 mm above it.
   double region_height_m = 0.0;
-  if (def_.specimen_in.empty())
+  if (def_.copy_scale > 0.0)
+    particles = scaledCopy(region_height_m);
+  else if (def_.specimen_in.empty())
     particles = drawSpecimen(def_, rng_, region_height_m);
   else
     particles = readSpecimen(def_, region_height_m);
@@ -50,8 +53,10 @@ void OedometerTest::build() {
                                      kPreparationGravity * def_.gravity_m_per_s2);
   const double prep_step_s = std::sqrt(def_.step_ratio * min_cell_radius_m_ / prep_accel);
 
+  // Lengths of the numerics at unit scale times L: a scaled copy is exactly similar.
+  const double L = lengthScale();
   WorldDef world_def;
-  world_def.scale = Scale::forSmallestCellRadius(min_cell_radius_m_); // fine gradings
+  world_def.scale = Scale::forSmallestCellRadius(min_cell_radius_m_ / L).lengthsTimes(L);
   world_def.scale.box2d_time_per_second = (1.0 / 60.0) / prep_step_s; // Box2D sees dt = 1/60
   world_def.gravity_m_per_s2 = Vec2(0.0, -kPreparationGravity * def_.gravity_m_per_s2);
   world_def.density_kg_per_m3 = def_.density_kg_per_m3;
@@ -73,24 +78,51 @@ void OedometerTest::build() {
 
   // Box: fixed smooth walls and bottom platen, servo-controlled top platen.
   const double W = def_.width_m;
-  const double wall = 0.05, height = region_height_m * 1.5 + 0.1;
-  world_->addBoundary({-wall / 2, height / 2 - 0.05}, {wall / 2, height / 2}, BoundaryMotion::fixed,
-                      def_.wall_friction);
-  world_->addBoundary({W + wall / 2, height / 2 - 0.05}, {wall / 2, height / 2},
+  const double wall = 0.05 * L, height = region_height_m * 1.5 + 0.1 * L;
+  world_->addBoundary({-wall / 2, height / 2 - wall}, {wall / 2, height / 2},
+                      BoundaryMotion::fixed, def_.wall_friction);
+  world_->addBoundary({W + wall / 2, height / 2 - wall}, {wall / 2, height / 2},
                       BoundaryMotion::fixed, def_.wall_friction);
   world_->addBoundary({W / 2, -wall / 2}, {W / 2 + wall, wall / 2}, BoundaryMotion::fixed,
                       def_.wall_friction);
   bottom_surface_y_m_ = 0.0;
-  top_half_thickness_m_ = 0.01;
+  top_half_thickness_m_ = 0.01 * L;
   // Slightly narrower than the box, so the platen never rubs the walls; by
   // less than the smallest cell's radius, so no grain passes beside it (a
   // 0.3 mm specimen at sample.scale 0.005 had a platen narrower than a grain).
   const double specimen_mass = def_.density_kg_per_m3 * solid;
-  const double side_clearance_m = std::min(2.5e-4, min_cell_radius_m_);
-  top_ = world_->addBoundary({W / 2, region_height_m + 1e-3 + top_half_thickness_m_},
+  const double side_clearance_m = std::min(2.5e-4 * L, min_cell_radius_m_);
+  top_ = world_->addBoundary({W / 2, region_height_m + kPlatenStartGap_m * L + top_half_thickness_m_},
                              {W / 2 - side_clearance_m, top_half_thickness_m_},
                              BoundaryMotion::force_controlled, def_.wall_friction, specimen_mass);
   makeRelaxers();
+}
+
+std::vector<PlacedParticle> OedometerTest::scaledCopy(double &region_height_m) {
+  // The unit-scale specimen of the same seed, drawn and prepared as a run at
+  // sample.scale = 1 would; its random stream then goes on here.
+  const double L = def_.copy_scale;
+  OedometerDef unit = def_;
+  unit.copy_scale = 0.0;
+  unit.width_m /= L;
+  unit.height_m /= L;
+  for (double &size : unit.grading.size_m) size /= L;
+  unit.specimen_out.clear();
+  unit.tables_dir.clear();
+  unit.probe_defect = false;
+  OedometerTest original(unit, 0);
+  original.rng_.setState(rng_.state());
+  original.hooks_.stage = hooks_.stage;
+  original.stage_ = stage_;
+  original.build();
+  copied_preparation_steps_ = original.prepare();
+  rng_.setState(original.rng_.state());
+  nlohmann::json specimen = specimenJson(
+      *original.world_, unit.width_m, unit.cell_shape,
+      original.world_->boundaryPosition_m(original.top_).y() - original.top_half_thickness_m_);
+  scaleSpecimen(specimen, L);
+  return specimenParticles(def_, specimen, fmt::format("the scaled copy (x{:g})", L),
+                           region_height_m);
 }
 
 long OedometerTest::prepare() {
@@ -132,7 +164,8 @@ long OedometerTest::prepare() {
                  "sample.preparation_friction)\n",
                  1.0 - result_.solid_area_m2 / (def_.width_m * gap_m()),
                  result_.preparation_end_stress_Pa, def_.target_porosity);
-  } else if (def_.specimen_in.empty()) { // a saved specimen is deposited already
+  } else if (def_.specimen_in.empty() && def_.copy_scale == 0.0) { // a saved specimen or a copy
+                                                                      // is deposited already
     world_->setBoundaryForce(top_, -(applied_force_N_ - kPreparationGravity * weight_N));
     steps += settleEquilibrium(*preparation_relaxer_);
   }
@@ -154,10 +187,13 @@ long OedometerTest::prepare() {
           world_->maxStepMotionRatio(min_cell_radius_m_) < kRestMotionRatio)
         break;
     }
-  } else {
+  } else if (def_.copy_scale == 0.0) { // a copy is the unit-scale specimen's prepared state
     applied_force_N_ = def_.preparation_stress_Pa * def_.width_m;
     world_->setBoundaryForce(top_, -(applied_force_N_ - weight_N));
     steps += settleEquilibrium(*preparation_relaxer_);
+  } else {
+    applied_force_N_ = def_.preparation_stress_Pa * def_.width_m;
+    steps += copied_preparation_steps_;
   }
   result_.initial_height_m = gap_m();
   result_.preparation_porosity =

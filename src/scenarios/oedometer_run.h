@@ -15,6 +15,7 @@
 #include "record/pvd.h"
 #include "relax/relaxation.h"
 #include "scenarios/oedometer.h"
+#include "scenarios/specimen.h"
 #include "units/random.h"
 #include "world/world.h"
 
@@ -67,6 +68,11 @@ private:
   std::string lastBoundaryState() const;
   bool failCritical(const std::string &vtk_dir);
   long prepare();
+  /// The specimen of def_.copy_scale: prepared at unit scale, every length
+  /// then times copy_scale (OedometerDef::copy_scale).
+  std::vector<PlacedParticle> scaledCopy(double &region_height_m);
+  /// Multiplies the numerics' lengths in metres: def_.copy_scale, or 1.
+  double lengthScale() const { return def_.copy_scale > 0.0 ? def_.copy_scale : 1.0; }
   long loadTo(double stress_Pa);
   long settleEquilibrium(Relaxer &relaxer);
   /// Enters a stage of OedometerHooks::stage, and the settle callback that
@@ -115,6 +121,7 @@ private:
   double applied_force_N_ = 0.0; ///< total downward platen load, N per m
   double min_cell_radius_m_ = 0.0;
   double creep_time_step_s_ = 0.0;
+  long copied_preparation_steps_ = 0; ///< the unit-scale preparation's, for a scaled copy
   std::vector<double>
       drawn_half_length_m_; ///< per particle, per bond, as drawn (flattened offsets)
   std::vector<int> bond_offset_;

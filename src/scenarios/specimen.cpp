@@ -158,9 +158,6 @@ std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
 
 std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region_height_m) {
   const std::string &path = def.specimen_in;
-  auto fail = [&](const std::string &what) {
-    throw ScenarioError(fmt::format("{} (key 'sample.specimen_in'): {}", path, what));
-  };
   std::string text;
   try {
     text = readInputFile(path, "specimen file", std::uint64_t(1) << 30);
@@ -171,10 +168,21 @@ std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception &e) {
-    fail(std::string("not JSON: ") + e.what());
+    throw ScenarioError(
+        fmt::format("{} (key 'sample.specimen_in'): not JSON: {}", path, e.what()));
   }
+  return specimenParticles(def, j, path + " (key 'sample.specimen_in')", region_height_m);
+}
+
+std::vector<PlacedParticle> specimenParticles(const OedometerDef &def, const nlohmann::json &j,
+                                              const std::string &source,
+                                              double &region_height_m) {
+  auto fail = [&](const std::string &what) {
+    throw ScenarioError(fmt::format("{}: {}", source, what));
+  };
   // Another cell shape is allowed: the same particles (shape, size, pose,
   // cracks) with disk instead of hexagon cells, or back, re-settled.
+  const double platen_gap_m = kPlatenStartGap_m * (def.copy_scale > 0.0 ? def.copy_scale : 1.0);
   std::vector<PlacedParticle> particles;
   try {
     if (!j.is_object() || j.value("format", "") != "rockcreep-specimen")
@@ -186,7 +194,7 @@ std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region
     if (!(std::abs(width_m - def.width_m) <= 1e-12))
       fail(fmt::format("specimen width {} m differs from sample.width_m = {} m", width_m,
                        def.width_m));
-    region_height_m = j.at("top_platen_y_m").get<double>() - 1e-3; // the platen starts 1 mm above
+    region_height_m = j.at("top_platen_y_m").get<double>() - platen_gap_m;
     for (const auto &p : j.at("particles")) {
       ClusterGeometry geometry = makeCluster(p.at("shape").get<std::string>(),
                                              p.at("diameter_m").get<double>(), def.cell_shape);
@@ -207,12 +215,12 @@ std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region
     fail(e.what());
   }
   if (particles.empty()) fail("no particles");
-  checkSpecimenContents(particles, def.width_m, region_height_m + 1e-3, fail);
+  checkSpecimenContents(particles, def.width_m, region_height_m + platen_gap_m, fail);
   return particles;
 }
 
-void writeSpecimen(const World &world, const std::string &path, double width_m,
-                   CellShape cell_shape, double top_platen_y_m) {
+nlohmann::json specimenJson(const World &world, double width_m, CellShape cell_shape,
+                            double top_platen_y_m) {
   nlohmann::json particles = nlohmann::json::array();
   for (int id : world.aliveFragments()) { // one fragment per particle: no breakage yet
     const Fragment &f = world.fragments()[id];
@@ -224,12 +232,27 @@ void writeSpecimen(const World &world, const std::string &path, double width_m,
                          {"angle_rad", pose.angle_rad},
                          {"crack_half_length_m", p.crack_half_length_m}});
   }
-  writeJson(path, {{"format", "rockcreep-specimen"},
-                   {"version", 1},
-                   {"width_m", width_m},
-                   {"cell_shape", toString(cell_shape)},
-                   {"top_platen_y_m", top_platen_y_m},
-                   {"particles", particles}});
+  return {{"format", "rockcreep-specimen"},
+          {"version", kSpecimenVersion},
+          {"width_m", width_m},
+          {"cell_shape", toString(cell_shape)},
+          {"top_platen_y_m", top_platen_y_m},
+          {"particles", particles}};
+}
+
+void scaleSpecimen(nlohmann::json &specimen, double factor) {
+  specimen["width_m"] = factor * specimen["width_m"].get<double>();
+  specimen["top_platen_y_m"] = factor * specimen["top_platen_y_m"].get<double>();
+  for (nlohmann::json &p : specimen["particles"]) {
+    p["diameter_m"] = factor * p["diameter_m"].get<double>();
+    for (nlohmann::json &x : p["position_m"]) x = factor * x.get<double>();
+    for (nlohmann::json &a : p["crack_half_length_m"]) a = factor * a.get<double>();
+  }
+}
+
+void writeSpecimen(const World &world, const std::string &path, double width_m,
+                   CellShape cell_shape, double top_platen_y_m) {
+  writeJson(path, specimenJson(world, width_m, cell_shape, top_platen_y_m));
 }
 
 } // namespace rc

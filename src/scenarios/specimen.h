@@ -10,6 +10,8 @@
 #include "units/random.h"
 #include "world/world.h"
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <string>
 #include <vector>
 
@@ -23,6 +25,9 @@ struct PlacedParticle {
 
 /// The version of the specimen file format this program writes and reads.
 constexpr int kSpecimenVersion = 1;
+/// The top platen starts this far above the particles, at unit scale (times
+/// OedometerDef::copy_scale in a scaled copy).
+constexpr double kPlatenStartGap_m = 1e-3;
 /// A specimen must be at least this many largest grains (d_max) wide and high.
 constexpr double kMinGrainsAcross = 3.0;
 
@@ -43,13 +48,26 @@ std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
 
 /// Reads the specimen file def.specimen_in (cells of def.cell_shape, which may
 /// differ from the saved one; the width must equal def.width_m); every bond
-/// intact. region_height_m receives the saved top platen height less 1 mm.
+/// intact. region_height_m receives the saved top platen height less
+/// kPlatenStartGap_m.
 /// Throws ScenarioError naming the file and the key 'sample.specimen_in' for
 /// another format or version, and for impossible contents: a crack longer than
 /// its particle (half-length outside 0 to D/2), a particle outside the box
 /// (0 <= x <= W, 0 <= y <= the platen), particles overlapping by more than a
 /// quarter of a cell spacing.
 std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region_height_m);
+/// readSpecimen's reading and checks on a specimen already parsed; source
+/// names it in the errors.
+std::vector<PlacedParticle> specimenParticles(const OedometerDef &def,
+                                              const nlohmann::json &specimen,
+                                              const std::string &source, double &region_height_m);
+
+/// A prepared specimen as the specimen file holds it (writeSpecimen's contents).
+nlohmann::json specimenJson(const World &world, double width_m, CellShape cell_shape,
+                            double top_platen_y_m);
+/// Every length of a specimen times factor: the width, the platen's height,
+/// positions, diameters and crack half-lengths (angles and shapes unchanged).
+void scaleSpecimen(nlohmann::json &specimen, double factor);
 
 /// Writes a prepared specimen to path: every particle's shape, size, pose and
 /// cracks (one fragment per particle: no breakage yet), the specimen width,

@@ -50,6 +50,14 @@ struct Scale {
     return scale;
   }
 
+  /// This scale for a scene with every length times factor: the same Box2D
+  /// numbers for an exactly similar scene (a scaled copy of a specimen).
+  Scale lengthsTimes(double factor) const {
+    Scale scale = *this;
+    scale.box2d_units_per_metre /= factor;
+    return scale;
+  }
+
   double toBox2dLength(double length_m) const { return length_m * box2d_units_per_metre; }
   double toMetres(double length_box2d) const { return length_box2d / box2d_units_per_metre; }
   b2Vec2 toBox2d(const Eigen::Vector2d &point_m) const {
