@@ -207,8 +207,8 @@ def write_markdown(table, fits, paper):
               "![lambda_t against stress](paper_profile_lambda.png)", ""]
     (DOC / "paper_profile.md").write_text("\n".join(lines))
     sys.path.insert(0, str(ROOT / "scripts"))
-    from paper_profile_section import splice
-    splice(ROOT / "docs" / "validation.md", DOC / "paper_profile.md")
+    from report_sections import PAPER_PROFILE, splice
+    splice(ROOT / "docs" / "validation.md", DOC / "paper_profile.md", PAPER_PROFILE[0])
 
 
 main()

@@ -972,8 +972,8 @@ def cmd_report():
         add("")
     text = "\n".join(L).rstrip() + "\n"
     (docs / "validation.md").write_text(text)
-    from paper_profile_section import splice  # section 6 comes from its own study
-    splice(docs / "validation.md", docs / "validation" / "paper_profile.md")
+    from report_sections import splice_all  # sections 6 and 7 come from their own studies
+    splice_all(docs)
     (OUT / "validation.md").write_text((docs / "validation.md").read_text())
     print(f"wrote {docs / 'validation.md'}")
 
