@@ -212,6 +212,30 @@ TEST(CompareCli, SyntheticOedometerRunsAgainstKnownCurves) {
   EXPECT_EQ(runCli("compare " + run.string() + " " + (base / "bad.toml").string()), 2);
 }
 
+TEST(CompareCli, ReferenceGradingOutsideTheRunsIsRefused) {
+  // The run's grading reaches 40 mm. A reference reaching 3 mm (a file in the
+  // wrong unit, or of another specimen) is refused with its file, line and
+  // key; one reaching 4 mm (10 times apart, the limit) is compared.
+  const fs::path base = rc::test::freshTempDir("rockcreep_compare_psd_range");
+  writeOedometerRun(base / "run", 1.14e6, 3e-4);
+  auto reference = [&](const std::string &name, const std::string &sizes) {
+    writeTextFile(base / name, "format = \"rockcreep-reference\"\nversion = 1\nsource = \"test\"\n"
+                               "[[psd]]\nlabel = \"small\"\nstage = \"final\"\n"
+                               "stress_Pa = 1.14e6\nsize_m = " +
+                                   sizes + "\npercent_passing = [0, 100]\n");
+    return (base / name).string();
+  };
+  const rc::test::CliOutcome far =
+      rc::test::runCliCapture("compare " + (base / "run").string() + " " +
+                              reference("far.toml", "[0.0002, 0.003]") + " --no-figure");
+  EXPECT_EQ(far.status, 2) << far.stderr_text;
+  EXPECT_NE(far.stderr_text.find("far.toml:4: key 'size_m'"), std::string::npos) << far.stderr_text;
+  EXPECT_NE(far.stderr_text.find("0.04 m"), std::string::npos) << far.stderr_text;
+  EXPECT_EQ(runCli("compare " + (base / "run").string() + " " +
+                   reference("near.toml", "[0.0002, 0.004]") + " --no-figure"),
+            0);
+}
+
 TEST(CompareCli, RunsAsTheReferenceAgreeWithThemselves) {
   // A set (or a run) can be the reference, e.g. the same specimen with disk
   // cells: compared with itself every distance is 0 and every ratio 1, and the

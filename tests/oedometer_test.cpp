@@ -401,8 +401,8 @@ TEST(Oedometer, ScaledCopyIsTheOriginalWithEveryLengthScaled) {
               1e-9 * a.creep.front().rigid_strain);
   const std::vector<BondLoadProbe> pa = probeBondLoads(one_def, 5, {1.14e6}, {one_def.bond_load},
                                                        false),
-                                   pb = probeBondLoads(four_def, 5, {1.14e6},
-                                                       {four_def.bond_load}, false);
+                                   pb = probeBondLoads(four_def, 5, {1.14e6}, {four_def.bond_load},
+                                                       false);
   ASSERT_EQ(pa.front().equivalent_Pa_sqrt_m.size(), pb.front().equivalent_Pa_sqrt_m.size());
   std::vector<std::size_t> order(pa.front().equivalent_Pa_sqrt_m.size());
   std::iota(order.begin(), order.end(), 0);

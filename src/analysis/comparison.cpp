@@ -139,6 +139,24 @@ std::string stressText(const std::optional<double> &stress_Pa) {
 
 // --------------------------------------------------------------- oedometer
 
+// A reference grading must share sizes with the run's: a largest size more
+// than kSizeRangeFactor from the run's is a file in another unit (mm as m,
+// say) or of another specimen, and its distance would look like a result.
+constexpr double kSizeRangeFactor = 10.0;
+
+void checkSizesOverlap(const std::string &reference_path, const ReferencePsd &reference,
+                       const PsdCurve &ours, const fs::path &ours_path) {
+  if (reference.size_m.empty() || ours.size_m.empty()) return;
+  const double ref_max = reference.size_m.back(), our_max = ours.size_m.back();
+  if (ref_max <= kSizeRangeFactor * our_max && ref_max * kSizeRangeFactor >= our_max) return;
+  throw ScenarioError(fmt::format(
+      "{}:{}: key 'size_m' of psd '{}': largest size {:g} m, but the run's grading ({}) reaches "
+      "{:g} m: more than {:g} times apart (sizes are in metres, 5 mm is 0.005; a reference of "
+      "another specimen compares with runs of that specimen)",
+      reference_path, reference.line, reference.label, ref_max, ours_path.string(), our_max,
+      kSizeRangeFactor));
+}
+
 void psdRows(const std::string &run, const fs::path &dir, double stress_Pa, const Reference &ref,
              const std::string &stage, std::vector<ComparisonRow> &rows) {
   std::vector<const ReferencePsd *> of_stage, matching;
@@ -176,6 +194,7 @@ void psdRows(const std::string &run, const fs::path &dir, double stress_Pa, cons
       rows.push_back(distanceRow(area, run, {}, area_unit, note));
       continue;
     }
+    checkSizesOverlap(ref.path, *p, *ours, dir / file);
     const PsdDistance d = psdDistance(*ours, PsdCurve{p->size_m, p->percent_passing});
     rows.push_back(distanceRow(ks, run, d.ks, ks_unit, "max |P_ours - P_ref| / 100; " + note));
     rows.push_back(distanceRow(area, run, d.area_decades, area_unit,

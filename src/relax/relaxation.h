@@ -105,8 +105,8 @@ struct RelaxDef {
   /// Multiplies the solvers' lengths in metres (carry travel, Newton's step):
   /// 1, or a scaled copy's scale, so that the copy relaxes as its original.
   double length_scale = 1.0;
-  double stress_Pa = 1e6;                ///< sets the imbalance scale
-  ContactStiffness stiffness;            ///< of the min-energy solve
+  double stress_Pa = 1e6;     ///< sets the imbalance scale
+  ContactStiffness stiffness; ///< of the min-energy solve
   /// Where every fragment centre must stay (the box of the scene); outside,
   /// or a non-finite pose, or an overlap beyond max_overlap_ratio x the
   /// radius of the contact's smaller cell (at least the reference length),

@@ -79,8 +79,8 @@ void OedometerTest::build() {
   // Box: fixed smooth walls and bottom platen, servo-controlled top platen.
   const double W = def_.width_m;
   const double wall = 0.05 * L, height = region_height_m * 1.5 + 0.1 * L;
-  world_->addBoundary({-wall / 2, height / 2 - wall}, {wall / 2, height / 2},
-                      BoundaryMotion::fixed, def_.wall_friction);
+  world_->addBoundary({-wall / 2, height / 2 - wall}, {wall / 2, height / 2}, BoundaryMotion::fixed,
+                      def_.wall_friction);
   world_->addBoundary({W + wall / 2, height / 2 - wall}, {wall / 2, height / 2},
                       BoundaryMotion::fixed, def_.wall_friction);
   world_->addBoundary({W / 2, -wall / 2}, {W / 2 + wall, wall / 2}, BoundaryMotion::fixed,
@@ -92,9 +92,10 @@ void OedometerTest::build() {
   // 0.3 mm specimen at sample.scale 0.005 had a platen narrower than a grain).
   const double specimen_mass = def_.density_kg_per_m3 * solid;
   const double side_clearance_m = std::min(2.5e-4 * L, min_cell_radius_m_);
-  top_ = world_->addBoundary({W / 2, region_height_m + kPlatenStartGap_m * L + top_half_thickness_m_},
-                             {W / 2 - side_clearance_m, top_half_thickness_m_},
-                             BoundaryMotion::force_controlled, def_.wall_friction, specimen_mass);
+  top_ =
+      world_->addBoundary({W / 2, region_height_m + kPlatenStartGap_m * L + top_half_thickness_m_},
+                          {W / 2 - side_clearance_m, top_half_thickness_m_},
+                          BoundaryMotion::force_controlled, def_.wall_friction, specimen_mass);
   makeRelaxers();
 }
 
@@ -117,9 +118,9 @@ std::vector<PlacedParticle> OedometerTest::scaledCopy(double &region_height_m) {
   original.build();
   copied_preparation_steps_ = original.prepare();
   rng_.setState(original.rng_.state());
-  nlohmann::json specimen = specimenJson(
-      *original.world_, unit.width_m, unit.cell_shape,
-      original.world_->boundaryPosition_m(original.top_).y() - original.top_half_thickness_m_);
+  nlohmann::json specimen = specimenJson(*original.world_, unit.width_m, unit.cell_shape,
+                                         original.world_->boundaryPosition_m(original.top_).y() -
+                                             original.top_half_thickness_m_);
   scaleSpecimen(specimen, L);
   return specimenParticles(def_, specimen, fmt::format("the scaled copy (x{:g})", L),
                            region_height_m);
@@ -165,7 +166,7 @@ long OedometerTest::prepare() {
                  1.0 - result_.solid_area_m2 / (def_.width_m * gap_m()),
                  result_.preparation_end_stress_Pa, def_.target_porosity);
   } else if (def_.specimen_in.empty() && def_.copy_scale == 0.0) { // a saved specimen or a copy
-                                                                      // is deposited already
+                                                                   // is deposited already
     world_->setBoundaryForce(top_, -(applied_force_N_ - kPreparationGravity * weight_N));
     steps += settleEquilibrium(*preparation_relaxer_);
   }

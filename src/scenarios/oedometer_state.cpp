@@ -34,11 +34,11 @@ template <class A> void serialize(A &a, FragmentRecord &f) {
 }
 template <class A> void serialize(A &a, OedometerResult &r) {
   a(r.particles, r.cells, r.solid_area_m2, r.preparation_porosity, r.preparation_steps,
-    r.preparation_time_s, r.preparation_end_stress_Pa, r.initial_height_m,
-    r.instantaneous_strain, r.instantaneous_elastic_strain, r.final_strain, r.end_time_s,
-    r.stop_reason, r.warnings_step_cap, r.relax_counts, r.time_settling_s, r.time_contacts_s,
-    r.time_bonds_s, r.time_cracks_s, r.time_rebuild_s, r.time_relaxing_s, r.creep, r.failures,
-    r.defects, r.fragments_prepared, r.fragments_final);
+    r.preparation_time_s, r.preparation_end_stress_Pa, r.initial_height_m, r.instantaneous_strain,
+    r.instantaneous_elastic_strain, r.final_strain, r.end_time_s, r.stop_reason,
+    r.warnings_step_cap, r.relax_counts, r.time_settling_s, r.time_contacts_s, r.time_bonds_s,
+    r.time_cracks_s, r.time_rebuild_s, r.time_relaxing_s, r.creep, r.failures, r.defects,
+    r.fragments_prepared, r.fragments_final);
 }
 template <class A> void serialize(A &a, MtsResult &m) {
   a(m.kink_angle_rad, m.equivalent_Pa_sqrt_m);

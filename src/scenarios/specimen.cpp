@@ -168,15 +168,13 @@ std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception &e) {
-    throw ScenarioError(
-        fmt::format("{} (key 'sample.specimen_in'): not JSON: {}", path, e.what()));
+    throw ScenarioError(fmt::format("{} (key 'sample.specimen_in'): not JSON: {}", path, e.what()));
   }
   return specimenParticles(def, j, path + " (key 'sample.specimen_in')", region_height_m);
 }
 
 std::vector<PlacedParticle> specimenParticles(const OedometerDef &def, const nlohmann::json &j,
-                                              const std::string &source,
-                                              double &region_height_m) {
+                                              const std::string &source, double &region_height_m) {
   auto fail = [&](const std::string &what) {
     throw ScenarioError(fmt::format("{}: {}", source, what));
   };
