@@ -14,25 +14,14 @@ directories; the paper's Table 2 (scale 1) from data/paper_results.toml.
 """
 import csv
 import json
-import math
 import pathlib
-import statistics
 import sys
 import tomllib
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
+from report_tools import ROOT, fmt, mean_se, number, read_csv
 SWEEP = pathlib.Path(sys.argv[1])
 DOC = pathlib.Path(sys.argv[2]) if len(sys.argv) > 2 else ROOT / "docs" / "validation"
 STRESSES_MPA = (0.54, 1.14, 1.94)
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def number(text):
-    return float(text) if text not in ("", None) else None
 
 
 def paper_scale_1():
@@ -51,14 +40,6 @@ def relaxations(run_dir):
     rows = read_csv(run_dir / "creep.csv")
     return [(int(r["steps"]), r.get("relax_stop", ""), number(r.get("relax_residual")))
             for r in rows if r["kind"] in ("critical", "subcritical")]
-
-
-def mean_se(values):
-    if not values:
-        return None, None
-    if len(values) == 1:
-        return values[0], 0.0
-    return statistics.mean(values), statistics.stdev(values) / math.sqrt(len(values))
 
 
 def main():
@@ -155,10 +136,6 @@ def figure(table, paper):
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(DOC / "paper_profile_lambda.png", dpi=120)
-
-
-def fmt(value, spec=".3g"):
-    return "-" if value is None else format(value, spec)
 
 
 def write_markdown(table, fits, paper):

@@ -19,7 +19,6 @@ paper's form: one curve per scale), and per specimen, each seed's own a and b
 (a seed is one specimen at every scale and stress), whose spread gives the
 intervals.
 """
-import csv
 import json
 import math
 import pathlib
@@ -27,13 +26,9 @@ import statistics
 import sys
 import tomllib
 
-ROOT = pathlib.Path(__file__).resolve().parent.parent
-ARGS = sys.argv[1:]
-DOC = ROOT / "docs" / "validation"
-if "--doc" in ARGS:
-    at = ARGS.index("--doc")
-    DOC = pathlib.Path(ARGS[at + 1])
-    del ARGS[at:at + 2]
+from report_tools import ROOT, arguments, fmt, mean_se, number, read_csv, splice_section, write_csv
+
+ARGS, DOC = arguments(sys.argv[1:])
 SWEEPS = [pathlib.Path(a) for a in ARGS]
 FIG21_STRESS_MPA = 1.14
 PAPER_D_MAX_MM = 40.0  # the paper's sample 1 (5-40 mm) at scale 1
@@ -48,15 +43,6 @@ def t975(df):
         return math.nan
     keys = sorted(k for k in T975 if k <= df)
     return T975[keys[-1]] if df <= 30 else 1.96
-
-
-def read_csv(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def number(text):
-    return float(text) if text not in ("", None) else None
 
 
 def line_fit(x, y):
@@ -90,15 +76,6 @@ def stress_law(stress_mpa, lam):
     return {"a": math.exp(f["k"]), "a_low": math.exp(f["k"] - f["dk"]),
             "a_high": math.exp(f["k"] + f["dk"]), "b": f["m"], "b_low": f["m"] - f["dm"],
             "b_high": f["m"] + f["dm"], "r2": f["r2"], "points": f["n"]}
-
-
-def mean_se(values):
-    values = [v for v in values if v is not None]
-    if not values:
-        return None, None
-    if len(values) == 1:
-        return values[0], 0.0
-    return statistics.mean(values), statistics.stdev(values) / math.sqrt(len(values))
 
 
 def t_interval(values):
@@ -248,20 +225,6 @@ def eq16(cases, t2, law):
     rows.append({"profile": "paper", "fit": "Eq. 16", "c": law["a_coefficient"], "e": law["a_exponent"],
                  "m": law["b_slope"], "k": law["b_intercept"], "scales": 5})
     return rows
-
-
-def fmt(value, spec=".3g"):
-    return "-" if value is None or (isinstance(value, float) and math.isnan(value)) else format(value, spec)
-
-
-def write_csv(name, rows):
-    fields = list(dict.fromkeys(k for r in rows for k in r))
-    with open(DOC / name, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=fields)
-        writer.writeheader()
-        for r in rows:
-            writer.writerow({k: ("" if r.get(k) is None else f"{r[k]:.6g}" if isinstance(r[k], float)
-                                 else r[k]) for k in fields})
 
 
 def strain_curve(run_dir, times):
@@ -474,13 +437,13 @@ def main():
     t2 = table2(cases, groups, paper_fits)
     e16 = eq16(cases, t2, law)
     DOC.mkdir(parents=True, exist_ok=True)
-    write_csv("scale_study_groups.csv", groups)
-    write_csv("scale_study_table2.csv", t2)
-    write_csv("scale_study_eq16.csv", e16)
+    write_csv(DOC / "scale_study_groups.csv", groups)
+    write_csv(DOC / "scale_study_table2.csv", t2)
+    write_csv(DOC / "scale_study_eq16.csv", e16)
     figures(cases, groups, t2, e16, law, paper_fits)
     write_markdown(cases, groups, t2, e16)
     sys.path.insert(0, str(ROOT / "scripts"))
-    from report_sections import SCALE_STUDY, splice
-    splice(ROOT / "docs" / "validation.md", DOC / "scale_study.md", SCALE_STUDY[0])
+    from report_sections import SCALE_STUDY
+    splice_section(SCALE_STUDY, DOC)
 
 main()

@@ -1,14 +1,16 @@
 """docs/validation.md's sections that come from their own studies: section 6,
 the paper's relaxation procedure (bench/paper_profile_report.py writes
 docs/validation/paper_profile.md), and section 7, the scale study
-(bench/scale_study_report.py writes docs/validation/scale_study.md). Those
+(bench/scale_study_report.py writes docs/validation/scale_study.md), and
+section 8, water (bench/water_report.py writes docs/validation/water_claims.md). Those
 scripts and scripts/validation_report.py all put them there, so none drops
 another's part."""
 import pathlib
 
 PAPER_PROFILE = ("## 6. The paper's relaxation procedure (numerics.profile = paper)", "paper_profile.md")
 SCALE_STUDY = ("## 7. The scale study (Table 2, Eq. 16, Figs. 21-24)", "scale_study.md")
-SECTIONS = (PAPER_PROFILE, SCALE_STUDY)
+WATER = ("## 8. Water: Oldecop and Alonso's findings as claims", "water_claims.md")
+SECTIONS = (PAPER_PROFILE, SCALE_STUDY, WATER)
 
 
 def splice(validation_md, section_md, heading):
@@ -20,7 +22,8 @@ def splice(validation_md, section_md, heading):
         return
     body = section_md.read_text().split("\n", 1)[1]
     body = body.replace("\n## ", "\n### ").replace("](" + section_md.stem, "](validation/" + section_md.stem)
-    section = heading + "\n" + body.strip() + "\n"
+    body = body.replace("](../", "](")
+    section = heading + "\n\n" + body.strip() + "\n"
     text = validation_md.read_text()
     if heading in text:
         start = text.index(heading)
