@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
-"""The paper's relaxation procedure against the default, from a collected sweep.
+"""The paper's relaxation procedure and the other hypotheses for the stress
+exponent against the default, from collected sweeps.
 
-    /usr/bin/python3 bench/paper_profile_report.py SWEEP_DIR [DOC_DIR]
+    /usr/bin/python3 bench/paper_profile_report.py SWEEP_DIR [SWEEP_DIR ...] [--doc DOC_DIR]
 
-SWEEP_DIR is a sweep of bench/sweeps/paper_profile_scan_small.toml (or any
-sweep whose rows vary numerics.* and whose [vary] is test.stress_Pa), run and
-collected with `rockcreep sweep FILE --out SWEEP_DIR --collect`. Writes into
+Each SWEEP_DIR is a sweep of bench/sweeps/paper_profile_scan_small.toml or
+bench/sweeps/fidelity_hypotheses_small.toml (or any sweep whose rows vary
+settings and whose [vary] is test.stress_Pa), run and collected with
+`rockcreep sweep FILE --out SWEEP_DIR --collect`; a setting that an earlier
+SWEEP_DIR has (the default row of both) is taken from the first. Writes into
 DOC_DIR (default docs/validation): paper_profile.md, paper_profile_groups.csv,
 paper_profile_fits.csv and paper_profile_lambda.png, and puts paper_profile.md
 into docs/validation.md as its section 6 (scripts/validation_report.py keeps it
@@ -18,9 +21,10 @@ import pathlib
 import sys
 import tomllib
 
-from report_tools import ROOT, fmt, mean_se, number, read_csv
-SWEEP = pathlib.Path(sys.argv[1])
-DOC = pathlib.Path(sys.argv[2]) if len(sys.argv) > 2 else ROOT / "docs" / "validation"
+from report_tools import ROOT, arguments, fmt, mean_se, number, read_csv
+
+ARGS, DOC = arguments(sys.argv[1:])
+SWEEPS = [pathlib.Path(a) for a in ARGS]
 STRESSES_MPA = (0.54, 1.14, 1.94)
 
 
@@ -43,11 +47,16 @@ def relaxations(run_dir):
 
 
 def main():
-    cases = [c for c in read_csv(SWEEP / "sweep_cases.csv") if c["status"] == "complete"]
-    groups = {}
-    for c in cases:
-        key = (setting_of(c["name"]), float(c["test.stress_Pa"]))
-        groups.setdefault(key, []).append(c)
+    if not SWEEPS:
+        sys.exit(__doc__)
+    groups, sweep_of = {}, {}
+    for sweep in SWEEPS:
+        for c in read_csv(sweep / "sweep_cases.csv"):
+            setting = setting_of(c["name"])
+            if c["status"] != "complete" or sweep_of.setdefault(setting, sweep) != sweep:
+                continue
+            c["dir"] = sweep / c["name"]
+            groups.setdefault((setting, float(c["test.stress_Pa"])), []).append(c)
     settings = list(dict.fromkeys(k[0] for k in groups))
     paper = paper_scale_1()
 
@@ -59,7 +68,7 @@ def main():
             creep = [number(c["creep_strain"]) for c in runs]
             failures = [number(c["failures"]) for c in runs]
             per_failure = [s / f for s, f in zip(creep, failures) if f]
-            relax = [r for c in runs for r in relaxations(SWEEP / c["name"])]
+            relax = [r for c in runs for r in relaxations(c["dir"])]
             cycles = sorted(r[0] for r in relax)
             residual = sorted(r[2] for r in relax if r[2] is not None)
             row = {
@@ -84,10 +93,15 @@ def main():
             table.append(row)
 
     fits = []
-    window_fits = {f["series"]: f for f in read_csv(SWEEP / "sweep_window_fits.csv")}
-    eq14_fits = ({f["series"]: f for f in read_csv(SWEEP / "sweep_fits.csv")}
-                 if (SWEEP / "sweep_fits.csv").exists() else {})
-    specimen = read_csv(SWEEP / "sweep_specimen_fits.csv")
+    window_fits, eq14_fits, specimen = {}, {}, []
+    for sweep in SWEEPS:
+        for f in read_csv(sweep / "sweep_window_fits.csv"):
+            window_fits.setdefault(f["series"], f)
+        if (sweep / "sweep_fits.csv").exists():
+            for f in read_csv(sweep / "sweep_fits.csv"):
+                eq14_fits.setdefault(f["series"], f)
+        seen = {s["series"] for s in specimen}
+        specimen += [s for s in read_csv(sweep / "sweep_specimen_fits.csv") if s["series"] not in seen]
     for series, f in window_fits.items():
         own = [s for s in specimen if s["series"] == series]
         eq14 = eq14_fits.get(series, {})
@@ -139,15 +153,18 @@ def figure(table, paper):
 
 
 def write_markdown(table, fits, paper):
-    sweep_file = json.loads((SWEEP / "sweep.json").read_text()).get("sweep_file", "")
+    files = [json.loads((s / "sweep.json").read_text()).get("sweep_file", "") for s in SWEEPS]
+    names = " and ".join(f"`{pathlib.Path(f).name}`" for f in files)
     lines = [
-        "# The paper's relaxation procedure against the default",
+        "# The paper's relaxation procedure and the other hypotheses against the default",
         "",
-        f"Written by `/usr/bin/python3 bench/paper_profile_report.py SWEEP_DIR` from a sweep of "
-        f"`{pathlib.Path(sweep_file).name}` run with `rockcreep sweep FILE --out SWEEP_DIR --jobs 2` "
+        f"Written by `/usr/bin/python3 bench/paper_profile_report.py SWEEP_DIR ...` from sweeps of "
+        f"{names}, each run with `rockcreep sweep FILE --out SWEEP_DIR --jobs 2` "
         "and `--collect`. Each seed is one specimen at every stress (its preparation does not "
         "depend on the stress), so b is also fitted per specimen. lambda_t here is the "
-        "fixed-window slope (1 s to 1e10 s), which every run has: 0 where nothing crept.",
+        "fixed-window slope (1 s to 1e10 s), which every run has: 0 where nothing crept. The "
+        "hypotheses other than the relaxation (the text's K_c and K_0, contact stiffness in "
+        "series, wall friction) run under the default profile.",
         "",
         f"Paper, Table 2 scale 1: lambda_t = {paper['a']:.3g} sigma^{paper['b']:.3g} (sigma in MPa; "
         "200 mm specimen, 5-40 mm).",

@@ -7,7 +7,7 @@ scripts and scripts/validation_report.py all put them there, so none drops
 another's part."""
 import pathlib
 
-PAPER_PROFILE = ("## 6. The paper's relaxation procedure (numerics.profile = paper)", "paper_profile.md")
+PAPER_PROFILE = ("## 6. The stress exponent: the paper's relaxation procedure and the other hypotheses", "paper_profile.md")
 SCALE_STUDY = ("## 7. The scale study (Table 2, Eq. 16, Figs. 21-24)", "scale_study.md")
 WATER = ("## 8. Water: Oldecop and Alonso's findings as claims", "water_claims.md")
 SECTIONS = (PAPER_PROFILE, SCALE_STUDY, WATER)

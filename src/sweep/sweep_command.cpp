@@ -16,10 +16,12 @@ int collectCommand(const std::string &out_dir) {
     std::fprintf(stderr, "rockcreep: warning: %s\n", warning.c_str());
   writeSweepCollection(collection);
   fmt::print("{}", sweepCollectionText(collection));
-  std::fprintf(stderr,
-               "rockcreep: sweep tables written to %s (sweep_cases.csv, sweep_groups.csv, "
-               "sweep_collect.json%s)\n",
-               out_dir.c_str(), collection.fits.empty() ? "" : ", sweep_fits.csv");
+  std::string written = "sweep_cases.csv, sweep_groups.csv";
+  if (!collection.fits.empty()) written += ", sweep_fits.csv";
+  if (!collection.window_fits.empty()) written += ", sweep_window_fits.csv";
+  if (!collection.specimen_fits.empty()) written += ", sweep_specimen_fits.csv";
+  std::fprintf(stderr, "rockcreep: sweep tables written to %s (%s, sweep_collect.json)\n",
+               out_dir.c_str(), written.c_str());
   return 0;
 }
 
