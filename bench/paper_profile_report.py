@@ -21,7 +21,7 @@ import pathlib
 import sys
 import tomllib
 
-from report_tools import ROOT, arguments, fmt, mean_se, number, read_csv
+from report_tools import ROOT, arguments, fmt, mean_se, number, read_csv, splice_section
 
 ARGS, DOC = arguments(sys.argv[1:])
 SWEEPS = [pathlib.Path(a) for a in ARGS]
@@ -102,9 +102,16 @@ def main():
                 eq14_fits.setdefault(f["series"], f)
         seen = {s["series"] for s in specimen}
         specimen += [s for s in read_csv(sweep / "sweep_specimen_fits.csv") if s["series"] not in seen]
+    def b_by_seed(series):
+        return {s["seed"]: number(s["b"]) for s in specimen if s["series"] == series and s["b"]}
+
+    baseline = b_by_seed("numerics.profile=default")
     for series, f in window_fits.items():
         own = [s for s in specimen if s["series"] == series]
         eq14 = eq14_fits.get(series, {})
+        # Paired: each specimen's b less its own b under the default.
+        shift = [b - baseline[seed] for seed, b in b_by_seed(series).items() if seed in baseline]
+        shift_mean, shift_se = mean_se(shift)
         fits.append({
             "series": series,
             "b_pooled": number(f["b"]), "b_pooled_low": number(f["b_low"]),
@@ -115,6 +122,8 @@ def main():
             "b_specimen_low": number(own[0]["b_series_low"]) if own else None,
             "b_specimen_high": number(own[0]["b_series_high"]) if own else None,
             "b_eq14_dropping_empty_runs": number(eq14.get("b")),
+            "b_shift_from_default_mean": shift_mean, "b_shift_from_default_se": shift_se,
+            "b_shift_specimens": len(shift),
             "runs": int(f["runs"]), "runs_without_failure": int(f["runs_without_failure"]),
         })
 
@@ -186,23 +195,26 @@ def write_markdown(table, fits, paper):
         "Stress exponent b of lambda_t = a sigma^b: pooled (Eq. 15 on the group means, every run "
         "counted; 95 % interval from the fit), per specimen (mean, sd and 95 % t interval of the "
         "specimens' own b; a specimen with nothing crept at a stress is fitted on the others), and "
-        "the Eq. 14 fit that leaves the runs without a subcritical failure out:",
+        "the Eq. 14 fit that leaves the runs without a subcritical failure out; the shift of b from "
+        "the default is paired, each specimen's b less its own under the default (mean +- se):",
         "",
-        "| setting | b pooled [95 %] | b per specimen: mean +- sd (n) [95 %] | b, Eq. 14 without empty runs | runs (no failure) |",
-        "| --- | --- | --- | --- | --- |",
+        "| setting | b pooled [95 %] | b per specimen: mean +- sd (n) [95 %] | shift from the default | "
+        "b, Eq. 14 without empty runs | runs (no failure) |",
+        "| --- | --- | --- | --- | --- | --- |",
     ]
     for f in fits:
         lines.append(
             f"| {f['series']} | {fmt(f['b_pooled'])} [{fmt(f['b_pooled_low'])}, {fmt(f['b_pooled_high'])}] | "
             f"{fmt(f['b_specimen_mean'])} +- {fmt(f['b_specimen_sd'])} ({f['b_specimen_count']}) "
             f"[{fmt(f['b_specimen_low'])}, {fmt(f['b_specimen_high'])}] | "
+            f"{fmt(f['b_shift_from_default_mean'], '+.2f')} +- {fmt(f['b_shift_from_default_se'], '.2f')} | "
             f"{fmt(f['b_eq14_dropping_empty_runs'])} | {f['runs']} ({f['runs_without_failure']}) |")
     lines += ["", f"Paper: b = {paper['b']:.3g}.", "",
               "![lambda_t against stress](paper_profile_lambda.png)", ""]
     (DOC / "paper_profile.md").write_text("\n".join(lines))
     sys.path.insert(0, str(ROOT / "scripts"))
-    from report_sections import PAPER_PROFILE, splice
-    splice(ROOT / "docs" / "validation.md", DOC / "paper_profile.md", PAPER_PROFILE[0])
+    from report_sections import PAPER_PROFILE
+    splice_section(PAPER_PROFILE, DOC)
 
 
 main()
