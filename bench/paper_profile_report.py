@@ -212,7 +212,6 @@ def write_markdown(table, fits, paper):
     lines += ["", f"Paper: b = {paper['b']:.3g}.", "",
               "![lambda_t against stress](paper_profile_lambda.png)", ""]
     (DOC / "paper_profile.md").write_text("\n".join(lines))
-    sys.path.insert(0, str(ROOT / "scripts"))
     from report_sections import PAPER_PROFILE
     splice_section(PAPER_PROFILE, DOC)
 

@@ -3,8 +3,22 @@ import csv
 import math
 import pathlib
 import statistics
+import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "scripts"))  # report_sections
+
+
+# Student's t, two-sided 95 %, by degrees of freedom (beyond 30: the normal's).
+T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306,
+        9: 2.262, 10: 2.228, 12: 2.179, 15: 2.131, 20: 2.086, 30: 2.042}
+
+
+def t975(df):
+    if df <= 0:
+        return math.nan
+    keys = sorted(k for k in T975 if k <= df)
+    return T975[keys[-1]] if df <= 30 else 1.96
 
 
 def arguments(argv):
@@ -53,8 +67,6 @@ def write_csv(path, rows):
 
 def splice_section(section, doc_dir):
     """Puts DOC_DIR's file of a report_sections section into docs/validation.md."""
-    import sys
-    sys.path.insert(0, str(ROOT / "scripts"))
     from report_sections import splice
     heading, name = section
     splice(ROOT / "docs" / "validation.md", pathlib.Path(doc_dir) / name, heading)

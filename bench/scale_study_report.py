@@ -26,24 +26,12 @@ import statistics
 import sys
 import tomllib
 
-from report_tools import ROOT, arguments, fmt, mean_se, number, read_csv, splice_section, write_csv
+from report_tools import ROOT, arguments, fmt, mean_se, number, read_csv, splice_section, t975, write_csv
 
 ARGS, DOC = arguments(sys.argv[1:])
 SWEEPS = [pathlib.Path(a) for a in ARGS]
 FIG21_STRESS_MPA = 1.14
 PAPER_D_MAX_MM = 40.0  # the paper's sample 1 (5-40 mm) at scale 1
-
-# Student's t, two-sided 95 %, by degrees of freedom (beyond 30: the normal's).
-T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306,
-        9: 2.262, 10: 2.228, 12: 2.179, 15: 2.131, 20: 2.086, 30: 2.042}
-
-
-def t975(df):
-    if df <= 0:
-        return math.nan
-    keys = sorted(k for k in T975 if k <= df)
-    return T975[keys[-1]] if df <= 30 else 1.96
-
 
 def line_fit(x, y):
     """Least squares y = k + m x: m, k, their 95 % half-widths and R^2 (None below 2 points)."""
@@ -442,7 +430,6 @@ def main():
     write_csv(DOC / "scale_study_eq16.csv", e16)
     figures(cases, groups, t2, e16, law, paper_fits)
     write_markdown(cases, groups, t2, e16)
-    sys.path.insert(0, str(ROOT / "scripts"))
     from report_sections import SCALE_STUDY
     splice_section(SCALE_STUDY, DOC)
 

@@ -16,7 +16,7 @@ import pathlib
 import statistics
 import sys
 
-from report_tools import arguments, fmt, mean_se, number, read_csv, splice_section, write_csv
+from report_tools import arguments, fmt, mean_se, number, read_csv, splice_section, t975, write_csv
 
 ARGS, DOC = arguments(sys.argv[1:])
 if len(ARGS) != 2:
@@ -124,10 +124,13 @@ def main():
                      "collapse_strain_mean": m, "collapse_strain_se": se})
     rho = spearman(x, y)
     n = len(x)
-    # Spearman's rho as t with n - 2 degrees of freedom, against 0 (two-sided 5 %: |t| > ~2.0 for n ~ 20).
+    # Spearman's rho as Student's t with n - 2 degrees of freedom, against 0 (two-sided 5 %).
     t = rho * math.sqrt((n - 2) / (1 - rho * rho)) if n > 2 and abs(rho) < 1 else math.nan
+    critical = t975(n - 2)
     low = [m for (s, k, m, se, z) in table if s <= 0.74]
-    high = [m for (s, k, m, se, z) in table if s >= 1.14]
+    high = [(s, m) for (s, k, m, se, z) in table if s >= 1.14]
+    monotone = all(b[1] >= a[1] for a, b in zip(high, high[1:]))
+    spread = [se * math.sqrt(k) / m for (s, k, m, se, z) in table if s >= 1.14 and m and k > 1]
     lines += [
         f"**Claim 2: the collapse on wetting grows with stress.** `{WETTING.name}` (dry RH 0.1 to "
         "t_w = 1e6 s, then RH 1; collapse strain = strain at 2 t_w less the strain at t_w):",
@@ -137,16 +140,19 @@ def main():
     ]
     for s, k, m, se, z in table:
         lines.append(f"| {s:.2f} | {k} | {fmt(m)} ({fmt(se, '.2g')}) | {z} |")
-    verdict = ("Holds as a trend" if t > 2.0 else "Not shown") if not math.isnan(t) else "Not tested"
+    verdict = "Not tested" if math.isnan(t) else "Holds as a trend" if t > critical else "Not shown"
     lines += [
         "",
         f"{verdict}: Spearman's rank correlation of collapse strain with stress over all {n} runs is "
-        f"{fmt(rho, '.2f')} (t = {fmt(t, '.2f')} on {n - 2} degrees of freedom; |t| > 2.1 is significant "
-        f"at 5 %). Mean collapse at 0.54-0.74 MPa: {fmt(statistics.mean(low) if low else None)}; at 1.14 MPa "
-        f"and above: {fmt(statistics.mean(high) if high else None)}. Above 1.14 MPa it does not grow "
-        "monotonically on this specimen, whose creep is a few large steps (the seed spread is as large "
-        "as the mean). In the model the collapse is the creep of the decade of reference time after "
-        "wetting crowded into one t_w, so it follows the creep strain's own stress dependence.",
+        f"{fmt(rho, '.2f')} (t = {fmt(t, '.2f')} on {n - 2} degrees of freedom; significant at 5 % "
+        f"above {fmt(critical, '.2f')}). Mean collapse at 0.54-0.74 MPa: "
+        f"{fmt(statistics.mean(low) if low else None)}; at 1.14 MPa and above: "
+        f"{fmt(statistics.mean(m for s, m in high) if high else None)}, "
+        f"{'rising' if monotone else 'not rising'} monotonically with stress there, the seeds' "
+        f"coefficient of variation {fmt(statistics.mean(spread) if spread else None, '.2f')} on average "
+        "(this specimen's creep is a few large steps). In the model the collapse is the creep of the "
+        "decade of reference time after wetting crowded into one t_w, so it follows the creep "
+        "strain's own stress dependence.",
         "",
     ]
     DOC.mkdir(parents=True, exist_ok=True)
@@ -156,7 +162,6 @@ def main():
             "run with `rockcreep sweep FILE --out DIR` and `--collect`; the model and its keys: "
             "[docs/water.md](../water.md). Table: [water_claims.csv](water_claims.csv).", ""] + lines
     (DOC / "water_claims.md").write_text("\n".join(text))
-    sys.path.insert(0, str(ROOT / "scripts"))
     from report_sections import WATER
     splice_section(WATER, DOC)
 
