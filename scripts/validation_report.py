@@ -494,9 +494,10 @@ def cmd_report():
 
     add("# Validation against the paper")
     add("")
-    add("Written by `bash scripts/validate.sh OUTDIR` (issue 11) from the runs it made; "
+    add("Written by `bash scripts/validate.sh OUTDIR` from the runs it made; "
         "every number below is read from those runs, ctest's log, and `data/paper_results.toml`. "
-        "Running the command again skips complete runs and rewrites this file.")
+        "Running the command again skips complete runs and rewrites this file, but for sections "
+        "6-8: each comes from its own study's sweeps and script, named there, and is kept.")
     add("")
     add(f"- machine: {info.get('cpu', 'n/a')}, {info.get('cores', '?')} cores, {info.get('os', '')}, "
         f"kernel {info.get('kernel', '')}; load average at start {info.get('load_at_start', '?')}, "
