@@ -415,3 +415,13 @@ TEST(Oedometer, ScaledCopyIsTheOriginalWithEveryLengthScaled) {
   const OedometerDef fresh_def = tinySpecimen({"sample.scale=4", "test.max_events=1"});
   EXPECT_EQ(fresh_def.copy_scale, 0.0);
 }
+
+TEST(Oedometer, OverlapLimitIsTheKeys) {
+  // At 1.14 MPa the tiny specimen's largest overlap is a few percent of its
+  // smaller cell's radius: a limit of 1 % refuses the loading as unstable,
+  // the default 50 % does not.
+  EXPECT_THROW(runOedometer(tinySpecimen({"numerics.max_overlap_ratio=0.01"}), 1), UnstableError);
+  const OedometerResult fine = runOedometer(tinySpecimen({"test.max_events=1"}), 1);
+  ASSERT_FALSE(fine.creep.empty());
+  EXPECT_LT(fine.creep.front().max_overlap_m, 0.5 * cellRadiusForDiameter_m(0.005));
+}

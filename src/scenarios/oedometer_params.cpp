@@ -283,6 +283,11 @@ std::vector<ParamSpec> oedometerParams() {
                   "a body is balanced if the min-energy imbalance is below this times stress x "
                   "its particle diameter",
                   d.relax.imbalance_tolerance, 1e-12, 1.0),
+      numberParam("numerics.max_overlap_ratio", "",
+                  "a relaxation is refused as unstable where a contact overlaps by more than "
+                  "this share of its smaller cell's radius (soft contacts at kn = 3.5e8 N/m "
+                  "reach 0.75 at 1.94 MPa on the 200 mm specimen)",
+                  d.relax.max_overlap_ratio, 0.01, 2.0),
       numberParam("numerics.neighbourhood_diameters", "",
                   "admissible profile: fragments within this many particle diameters of an "
                   "unbalanced body relax with it",
@@ -435,6 +440,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   relax.check_every = int(p.integer("numerics.check_every"));
   relax.max_settle_steps = int(p.integer("numerics.max_settle_steps"));
   relax.imbalance_tolerance = p.number("numerics.imbalance_tolerance");
+  relax.max_overlap_ratio = p.number("numerics.max_overlap_ratio");
   relax.quasi_static_tolerance = p.number("numerics.quasi_static_tolerance");
   relax.quasi_static_local = p.flag("numerics.quasi_static_local");
   relax.quasi_static_collide_every = int(p.integer("numerics.quasi_static_collide_every"));
