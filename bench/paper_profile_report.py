@@ -39,6 +39,17 @@ def setting_of(name):
     return name.split("_stress_Pa-")[0]
 
 
+def specimen_of(sweep):
+    """The scenario a sweep runs (its specimen), by file name."""
+    return pathlib.Path(json.loads((sweep / "sweep.json").read_text())["scenario_file"]).stem
+
+
+def label(sweep, setting):
+    """A setting, named with its specimen where that is not the first sweep's."""
+    own = specimen_of(sweep)
+    return setting if own == specimen_of(SWEEPS[0]) else f"{own}: {setting}"
+
+
 def relaxations(run_dir):
     """Cycles (or iterations), stop and residual of every relaxation after a failure."""
     rows = read_csv(run_dir / "creep.csv")
@@ -52,7 +63,7 @@ def main():
     groups, sweep_of = {}, {}
     for sweep in SWEEPS:
         for c in read_csv(sweep / "sweep_cases.csv"):
-            setting = setting_of(c["name"])
+            setting = label(sweep, setting_of(c["name"]))
             if c["status"] != "complete" or sweep_of.setdefault(setting, sweep) != sweep:
                 continue
             c["dir"] = sweep / c["name"]
@@ -93,23 +104,29 @@ def main():
             table.append(row)
 
     fits = []
-    window_fits, eq14_fits, specimen = {}, {}, []
+    # Series by label; each specimen's baseline is the first series of its first sweep.
+    window_fits, eq14_fits, specimen, baseline_of = {}, {}, [], {}
     for sweep in SWEEPS:
         for f in read_csv(sweep / "sweep_window_fits.csv"):
-            window_fits.setdefault(f["series"], f)
+            name = label(sweep, f["series"])
+            window_fits.setdefault(name, f)
+            baseline_of.setdefault(specimen_of(sweep), name)
         if (sweep / "sweep_fits.csv").exists():
             for f in read_csv(sweep / "sweep_fits.csv"):
-                eq14_fits.setdefault(f["series"], f)
+                eq14_fits.setdefault(label(sweep, f["series"]), f)
         seen = {s["series"] for s in specimen}
-        specimen += [s for s in read_csv(sweep / "sweep_specimen_fits.csv") if s["series"] not in seen]
+        specimen += [dict(s, series=label(sweep, s["series"]), specimen=specimen_of(sweep))
+                     for s in read_csv(sweep / "sweep_specimen_fits.csv")
+                     if label(sweep, s["series"]) not in seen]
+
     def b_by_seed(series):
         return {s["seed"]: number(s["b"]) for s in specimen if s["series"] == series and s["b"]}
 
-    baseline = b_by_seed("numerics.profile=default")
     for series, f in window_fits.items():
         own = [s for s in specimen if s["series"] == series]
         eq14 = eq14_fits.get(series, {})
-        # Paired: each specimen's b less its own b under the default.
+        # Paired: each specimen's b less its own b under the baseline.
+        baseline = b_by_seed(baseline_of[own[0]["specimen"]]) if own else {}
         shift = [b - baseline[seed] for seed, b in b_by_seed(series).items() if seed in baseline]
         shift_mean, shift_se = mean_se(shift)
         fits.append({
@@ -195,8 +212,9 @@ def write_markdown(table, fits, paper):
         "Stress exponent b of lambda_t = a sigma^b: pooled (Eq. 15 on the group means, every run "
         "counted; 95 % interval from the fit), per specimen (mean, sd and 95 % t interval of the "
         "specimens' own b; a specimen with nothing crept at a stress is fitted on the others), and "
-        "the Eq. 14 fit that leaves the runs without a subcritical failure out; the shift of b from "
-        "the default is paired, each specimen's b less its own under the default (mean +- se):",
+        "the Eq. 14 fit that leaves the runs without a subcritical failure out; the shift of b is "
+        "paired, each specimen's b less its own under its sweeps' first setting, the default "
+        "(mean +- se):",
         "",
         "| setting | b pooled [95 %] | b per specimen: mean +- sd (n) [95 %] | shift from the default | "
         "b, Eq. 14 without empty runs | runs (no failure) |",
