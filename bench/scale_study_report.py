@@ -6,7 +6,7 @@
 Each SWEEP_DIR is a sweep of scenarios/scale_study_small.toml (or any sweep
 that varies sample.scale and test.stress_Pa over scaled copies), run and
 collected with `rockcreep sweep FILE --out SWEEP_DIR --collect`; its profile
-(numerics.profile of its [set], else default) labels it. Writes into DOC_DIR
+(its [set] but sample.scaled_copy and the outputs, else "default") labels it. Writes into DOC_DIR
 (default docs/validation): scale_study.md, scale_study_groups.csv,
 scale_study_table2.csv, scale_study_eq16.csv and the figures
 scale_study_fig21-24.png, and puts scale_study.md into docs/validation.md as
@@ -84,8 +84,18 @@ def paper_values():
 
 
 def profile_of(sweep):
+    """A sweep's label: its [set] but the scale study's own keys, "default" if nothing else."""
     index = json.loads((sweep / "sweep.json").read_text())
-    return index.get("set", {}).get("numerics.profile", "default").strip('"')
+    own = {"sample.scaled_copy", "output.vtk", "output.tables"}
+    def shown(value):
+        try:
+            return f"{float(value):g}"
+        except ValueError:
+            return value.strip('"')
+
+    settings = [f"{key.split('.', 1)[-1]}={shown(value)}"
+                for key, value in index.get("set", {}).items() if key not in own]
+    return ", ".join(settings) or "default"
 
 
 def load_cases():
@@ -363,7 +373,7 @@ def write_markdown(cases, groups, t2, e16):
         "its 95 % t interval, a their geometric mean with its interval. The paper's sample 1 is "
         "200 mm, 5-40 mm: its d_max is 4 times ours at every scale.",
         "",
-        "| profile | scale | d_max mm (paper) | runs (no failure) | a pooled [95 %] | b pooled [95 %] | R^2 | "
+        "| setting | scale | d_max mm (paper) | runs (no failure) | a pooled [95 %] | b pooled [95 %] | R^2 | "
         "a per specimen [95 %] | b per specimen: mean +- sd [95 %] | paper a | paper b | paper R^2 |",
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
@@ -385,14 +395,14 @@ def write_markdown(cases, groups, t2, e16):
         "specimen (each seed's own Eq. 16; mean and 95 % t interval over seeds). e and m do not "
         "depend on the unit or on the specimen's d_max at scale 1, so they compare with the paper's "
         "directly; c and k do not (our d_max is a quarter of the paper's).", "",
-        "| profile | fit | c [95 %] | e [95 %] | m [95 %] | k [95 %] |", "| --- | --- | --- | --- | --- | --- |"]
+        "| setting | fit | c [95 %] | e [95 %] | m [95 %] | k [95 %] |", "| --- | --- | --- | --- | --- | --- |"]
     for r in e16:
         def iv(name, spec=".3g"):
             low, high = r.get(name + "_low"), r.get(name + "_high")
             return fmt(r[name], spec) + ("" if low is None else f" [{fmt(low, spec)}, {fmt(high, spec)}]")
         lines.append(f"| {r['profile']} | {r['fit']} | {iv('c')} | {iv('e')} | {iv('m')} | {iv('k')} |")
     lines += ["", "## Groups: every scale and stress", "",
-              "| profile | scale | MPa | runs (no failure) | lambda_t (se) | creep strain (se) | "
+              "| setting | scale | MPa | runs (no failure) | lambda_t (se) | creep strain (se) | "
               "instantaneous strain | failures | sub-clusters | preparation porosity | wall s per run |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in groups:
