@@ -411,6 +411,14 @@ TEST(Oedometer, ScaledCopyIsTheOriginalWithEveryLengthScaled) {
   std::sort(order.begin(), order.end(), [&](auto i, auto j) { return ka[i] > ka[j]; });
   for (std::size_t k = 0; k < std::max<std::size_t>(1, order.size() / 100); ++k)
     EXPECT_NEAR(kb[order[k]], 2.0 * ka[order[k]], 1e-9 * kb[order[k]]);
+  // A copy of the paper's preparation (compacted to a target porosity and
+  // held) is compacted once, at unit scale: the same porosity at scale 2.
+  const std::vector<std::string> held = {"sample.scaled_copy=true", "test.max_events=1",
+                                         "sample.preparation=target_porosity"};
+  std::vector<std::string> held_two = held;
+  held_two.push_back("sample.scale=2");
+  EXPECT_NEAR(runOedometer(tinySpecimen(held_two), 5).preparation_porosity,
+              runOedometer(tinySpecimen(held), 5).preparation_porosity, 1e-12);
   // Without the copy, sample.scale = 4 deposits a new specimen: not this one.
   const OedometerDef fresh_def = tinySpecimen({"sample.scale=4", "test.max_events=1"});
   EXPECT_EQ(fresh_def.copy_scale, 0.0);

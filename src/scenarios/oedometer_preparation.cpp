@@ -117,6 +117,7 @@ std::vector<PlacedParticle> OedometerTest::scaledCopy(double &region_height_m) {
   original.stage_ = stage_;
   original.build();
   copied_preparation_steps_ = original.prepare();
+  copied_preparation_end_stress_Pa_ = original.result_.preparation_end_stress_Pa;
   rng_.setState(original.rng_.state());
   nlohmann::json specimen = specimenJson(*original.world_, unit.width_m, unit.cell_shape,
                                          original.world_->boundaryPosition_m(original.top_).y() -
@@ -135,7 +136,10 @@ long OedometerTest::prepare() {
   result_.preparation_end_stress_Pa = def_.preparation_stress_Pa;
   long steps = 0;
   bool held = false; // the platen held at the target height
-  if (def_.specimen_in.empty() && def_.preparation == Preparation::target_porosity) {
+  // A saved specimen or a scaled copy is deposited already (a copy is its
+  // unit-scale original's prepared state, at rest).
+  const bool deposit_here = def_.specimen_in.empty() && def_.copy_scale == 0.0;
+  if (deposit_here && def_.preparation == Preparation::target_porosity) {
     // The paper's compaction to the target: the gap where the solid fills
     // (1 - n) of the box, reached while the packing still moves; a packing at
     // rest above it is pushed harder, as the paper moves its plates.
@@ -165,8 +169,7 @@ long OedometerTest::prepare() {
                  "sample.preparation_friction)\n",
                  1.0 - result_.solid_area_m2 / (def_.width_m * gap_m()),
                  result_.preparation_end_stress_Pa, def_.target_porosity);
-  } else if (def_.specimen_in.empty() && def_.copy_scale == 0.0) { // a saved specimen or a copy
-                                                                   // is deposited already
+  } else if (deposit_here) {
     world_->setBoundaryForce(top_, -(applied_force_N_ - kPreparationGravity * weight_N));
     steps += settleEquilibrium(*preparation_relaxer_);
   }
@@ -188,13 +191,15 @@ long OedometerTest::prepare() {
           world_->maxStepMotionRatio(min_cell_radius_m_) < kRestMotionRatio)
         break;
     }
-  } else if (def_.copy_scale == 0.0) { // a copy is the unit-scale specimen's prepared state
-    applied_force_N_ = def_.preparation_stress_Pa * def_.width_m;
-    world_->setBoundaryForce(top_, -(applied_force_N_ - weight_N));
-    steps += settleEquilibrium(*preparation_relaxer_);
   } else {
     applied_force_N_ = def_.preparation_stress_Pa * def_.width_m;
-    steps += copied_preparation_steps_;
+    if (def_.copy_scale > 0.0) {
+      steps += copied_preparation_steps_;
+      result_.preparation_end_stress_Pa = copied_preparation_end_stress_Pa_;
+    } else {
+      world_->setBoundaryForce(top_, -(applied_force_N_ - weight_N));
+      steps += settleEquilibrium(*preparation_relaxer_);
+    }
   }
   result_.initial_height_m = gap_m();
   result_.preparation_porosity =

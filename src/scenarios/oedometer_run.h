@@ -121,7 +121,9 @@ private:
   double applied_force_N_ = 0.0; ///< total downward platen load, N per m
   double min_cell_radius_m_ = 0.0;
   double creep_time_step_s_ = 0.0;
-  long copied_preparation_steps_ = 0; ///< the unit-scale preparation's, for a scaled copy
+  /// A scaled copy's unit-scale preparation: its steps and final platen stress.
+  long copied_preparation_steps_ = 0;
+  double copied_preparation_end_stress_Pa_ = 0.0;
   std::vector<double>
       drawn_half_length_m_; ///< per particle, per bond, as drawn (flattened offsets)
   std::vector<int> bond_offset_;
