@@ -1,16 +1,18 @@
 #!/usr/bin/env python3
 """Oldecop and Alonso's findings on water as claims, tested on collected sweeps.
 
-    /usr/bin/python3 bench/water_report.py HUMIDITY_SWEEP WETTING_SWEEP [--doc DOC_DIR]
+    /usr/bin/python3 bench/water_report.py HUMIDITY_SWEEP [HUMIDITY_SWEEP ...] WETTING_SWEEP [--doc DOC_DIR]
 
-HUMIDITY_SWEEP is a sweep of scenarios/water_humidity_small.toml (or any sweep
-varying water.relative_humidity), WETTING_SWEEP one of
+Each HUMIDITY_SWEEP is a sweep of scenarios/water_humidity_small.toml or
+water_humidity_200mm.toml (or any sweep varying water.relative_humidity),
+WETTING_SWEEP one of
 scenarios/water_wetting_stress_sweep_small.toml (test.stress_Pa varied over
 the wetting test), each run and collected with `rockcreep sweep FILE --out DIR
 --collect`. Writes DOC_DIR/water_claims.md and water_claims.csv (default
 docs/validation) and puts the text into docs/validation.md as its section 8.
 Every number comes from the run directories.
 """
+import json
 import math
 import pathlib
 import statistics
@@ -19,9 +21,9 @@ import sys
 from report_tools import arguments, fmt, mean_se, number, read_csv, splice_section, t975, write_csv
 
 ARGS, DOC = arguments(sys.argv[1:])
-if len(ARGS) != 2:
+if len(ARGS) < 2:
     sys.exit(__doc__)
-HUMIDITY, WETTING = (pathlib.Path(a) for a in ARGS)
+HUMIDITY, WETTING = [pathlib.Path(a) for a in ARGS[:-1]], pathlib.Path(ARGS[-1])
 
 
 def ranks(values):
@@ -51,62 +53,82 @@ def complete(sweep):
     return [c for c in read_csv(sweep / "sweep_cases.csv") if c["status"] == "complete"]
 
 
-def failure_times(run_dir):
-    return [float(r["time_s"]) for r in read_csv(run_dir / "events.csv") if r["kind"] == "subcritical"]
+def failures(run_dir):
+    """(time, (particle, bond)) of every subcritical failure, in order."""
+    return [(float(r["time_s"]), (r["particle"], r["bond"]))
+            for r in read_csv(run_dir / "events.csv") if r["kind"] == "subcritical"]
 
 
-def main():
-    rows, lines = [], []
-    # Claim 1: the creep rate rises with relative humidity.
-    cases = complete(HUMIDITY)
+def humidity_claim(sweep, rows):
+    """Claim 1 on one humidity sweep: its table and text lines."""
+    cases = complete(sweep)
+    specimen = json.loads((sweep / "sweep.json").read_text())["scenario_file"]
     levels = sorted({float(c["water.relative_humidity"]) for c in cases})
     by_rh = {rh: [c for c in cases if float(c["water.relative_humidity"]) == rh] for rh in levels}
+    own = []
     for rh in levels:
         lam = [number(c["lambda_t_fitted_window"]) or 0.0 for c in by_rh[rh]]
         strain = [number(c["creep_strain"]) for c in by_rh[rh]]
         m, se = mean_se(lam)
         ms, ses = mean_se(strain)
-        rows.append({"claim": "rate_rises_with_RH", "level": rh, "runs": len(lam), "lambda_t_mean": m,
-                     "lambda_t_se": se, "creep_strain_mean": ms, "creep_strain_se": ses})
-    # The same failures, every time divided by the V0 ratio: the shift in log time, per seed.
+        own.append({"claim": "rate_rises_with_RH", "specimen": pathlib.Path(specimen).stem, "level": rh,
+                    "runs": len(lam), "lambda_t_mean": m, "lambda_t_se": se,
+                    "creep_strain_mean": ms, "creep_strain_se": ses})
+    rows += own
+    # Each seed's failures at the driest and the wettest RH, in order: the same
+    # cracks, every time divided by the V0 ratio (the shift in log time).
     dry, wet = levels[0], levels[-1]
-    shifts = []
+    shifts, pairs, same = [], 0, 0
     for c in by_rh[dry]:
         twin = next((w for w in by_rh[wet] if w["seed"] == c["seed"]), None)
         if not twin:
             continue
-        a, b = failure_times(HUMIDITY / c["name"]), failure_times(HUMIDITY / twin["name"])
-        shared = min(len(a), len(b))
-        shifts += [math.log10(x / y) for x, y in zip(a[:shared], b[:shared]) if x > 0 and y > 0]
-    lam_dry = [r for r in rows if r["level"] == dry][0]["lambda_t_mean"]
-    lam_wet = [r for r in rows if r["level"] == wet][0]["lambda_t_mean"]
-    ratio = lam_wet / lam_dry if lam_dry else None
-    lines += [
-        "Oldecop and Alonso's oedometer tests on rockfill at controlled relative humidity show (1) "
-        "creep rates that rise with RH and (2) a collapse on wetting that grows with stress. Each is a "
-        "claim here, tested on the small specimen (`oedometer_small`, 1.14 MPa for claim 1), V0 linear "
-        "in RH (`water.law = linear`, V0 = 0.1 m/s at RH 1). The stored copies of their papers carry "
-        "the abstracts, not the figures: no published number stands beside ours.",
-        "",
-        f"**Claim 1: lambda_t rises with RH. Not reproduced.** `{HUMIDITY.name}`:",
-        "",
-        "| RH | runs | lambda_t, fixed window (se) | creep strain (se) |",
-        "| --- | --- | --- | --- |",
-    ]
-    for r in rows:
+        a, b = failures(sweep / c["name"]), failures(sweep / twin["name"])
+        for (t_dry, crack_dry), (t_wet, crack_wet) in zip(a, b):
+            pairs += 1
+            same += crack_dry == crack_wet
+            if t_dry > 0 and t_wet > 0:
+                shifts.append(math.log10(t_dry / t_wet))
+    ratio = own[-1]["lambda_t_mean"] / own[0]["lambda_t_mean"] if own[0]["lambda_t_mean"] else None
+    manifest = json.loads((sweep / cases[0]["name"] / "manifest.json").read_text())
+    stress_MPa = float(manifest["parameters"]["test.stress_Pa"]) / 1e6
+    lines = [f"`{sweep.name}` (`{pathlib.Path(specimen).name}`, {stress_MPa:g} MPa):", "",
+             "| RH | runs | lambda_t, fixed window (se) | creep strain (se) |", "| --- | --- | --- | --- |"]
+    for r in own:
         lines.append(f"| {r['level']:g} | {r['runs']} | {fmt(r['lambda_t_mean'])} ({fmt(r['lambda_t_se'], '.2g')}) | "
                      f"{fmt(r['creep_strain_mean'])} ({fmt(r['creep_strain_se'], '.2g')}) |")
     lines += [
         "",
-        f"lambda_t at RH {wet:g} over RH {dry:g}: {fmt(ratio)}. The subcritical failures of each seed "
-        f"are the same at both humidities, each {fmt(statistics.mean(shifts) if shifts else None, '.4f')} "
-        f"decades later at RH {dry:g} (log10 of the V0 ratio is {math.log10(wet / dry):.4f}; "
-        f"{len(shifts)} failure pairs, spread {fmt(statistics.pstdev(shifts) if shifts else None, '.1e')} "
-        "decades). With n fixed and V0 scaling every crack's life alike, a constant RH shifts the "
-        "whole creep curve in log time and leaves its slope, lambda_t, as it is (the fixed window "
-        "cuts the shifted curve at 1e10 s, which is all that differs). A rate that rises with RH "
-        "needs a mechanism the model does not have: a loading that takes time, n, K_0 or K_c that "
-        "change with RH (settable, not measured), or a suction-dependent compressibility.",
+        f"lambda_t at RH {wet:g} over RH {dry:g}: {fmt(ratio)}. Of {pairs} subcritical failures taken in "
+        f"order, seed by seed, {same} are the same crack at both humidities, each "
+        f"{fmt(statistics.mean(shifts) if shifts else None, '.4f')} decades later at RH {dry:g} (log10 of "
+        f"the V0 ratio is {math.log10(wet / dry):.4f}; spread "
+        f"{fmt(statistics.pstdev(shifts) if shifts else None, '.1e')} decades).",
+        "",
+    ]
+    return lines
+
+
+def main():
+    rows, lines = [], []
+    lines += [
+        "Oldecop and Alonso's oedometer tests on rockfill at controlled relative humidity show (1) "
+        "creep rates that rise with RH and (2) a collapse on wetting that grows with stress. Each is a "
+        "claim here, tested with V0 linear in RH (`water.law = linear`, V0 = 0.1 m/s at RH 1). The "
+        "stored copies of their papers carry the abstracts, not the figures: no published number "
+        "stands beside ours.",
+        "",
+        "**Claim 1: lambda_t rises with RH. Not reproduced.**",
+        "",
+    ]
+    for sweep in HUMIDITY:
+        lines += humidity_claim(sweep, rows)
+    lines += [
+        "With n fixed and V0 scaling every crack's life alike, a constant RH shifts the whole creep "
+        "curve in log time and leaves its slope, lambda_t, as it is (the fixed window cuts the "
+        "shifted curve at 1e10 s, which is all that differs). A rate that rises with RH needs a "
+        "mechanism the model does not have: a loading that takes time, n, K_0 or K_c that change "
+        "with RH (settable, not measured), or a suction-dependent compressibility.",
         "",
     ]
     # Claim 2: the collapse on wetting grows with stress.
@@ -158,7 +180,7 @@ def main():
     DOC.mkdir(parents=True, exist_ok=True)
     write_csv(DOC / "water_claims.csv", rows)
     text = ["# Water: Oldecop and Alonso's findings as claims", "",
-            "Written by `/usr/bin/python3 bench/water_report.py HUMIDITY_SWEEP WETTING_SWEEP` from sweeps "
+            "Written by `/usr/bin/python3 bench/water_report.py HUMIDITY_SWEEP ... WETTING_SWEEP` from sweeps "
             "run with `rockcreep sweep FILE --out DIR` and `--collect`; the model and its keys: "
             "[docs/water.md](../water.md). Table: [water_claims.csv](water_claims.csv).", ""] + lines
     (DOC / "water_claims.md").write_text("\n".join(text))
