@@ -146,7 +146,6 @@ def cell(value):
 
 def write_summary():
     rows = summary_rows()
-    sources = {r["source"] for r in rows} | {r.get("defect_source", "").split(" (")[0] for r in rows}
     out = RESULTS / "relax_summary.csv"
     with open(out, "w", newline="") as f:
         f.write(f"# rockcreep relaxation settings (issue 9), one row per setting and stress; "

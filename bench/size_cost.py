@@ -13,7 +13,6 @@ probed it (numerics.defect_probe=true).
 import argparse
 import csv
 import json
-import math
 import pathlib
 import re
 import statistics
