@@ -21,7 +21,8 @@ import pathlib
 import sys
 import tomllib
 
-from report_tools import ROOT, arguments, fmt, mean_se, number, read_csv, splice_section
+from report_tools import (ROOT, arguments, fmt, mean_se, number, read_csv, save_figure, splice_section,
+                          sweep_file_names)
 
 ARGS, DOC = arguments(sys.argv[1:])
 SWEEPS = [pathlib.Path(a) for a in ARGS]
@@ -174,13 +175,11 @@ def figure(table, paper):
     ax.set_xlabel("stress (MPa)")
     ax.set_ylabel("lambda_t, fixed window (mean of all runs)")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(DOC / "paper_profile_lambda.png", dpi=120)
+    save_figure(fig, DOC / "paper_profile_lambda.png", dpi=120)
 
 
 def write_markdown(table, fits, paper):
-    files = [json.loads((s / "sweep.json").read_text()).get("sweep_file", "") for s in SWEEPS]
-    names = " and ".join(f"`{pathlib.Path(f).name}`" for f in files)
+    names = " and ".join(sweep_file_names(SWEEPS))
     lines = [
         "# The paper's relaxation procedure and the other hypotheses against the default",
         "",

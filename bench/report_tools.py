@@ -1,5 +1,6 @@
 """What the bench's report scripts share: their arguments, CSV reading and number formatting."""
 import csv
+import json
 import math
 import pathlib
 import statistics
@@ -29,6 +30,20 @@ def arguments(argv):
         doc = pathlib.Path(args[at + 1])
         del args[at:at + 2]
     return args, doc
+
+
+def sweep_file_names(sweeps):
+    """The sweep file each collected sweep directory was run from, by name, in backquotes."""
+    index = [json.loads((pathlib.Path(s) / "sweep.json").read_text()) for s in sweeps]
+    return [f"`{pathlib.Path(i.get('sweep_file', '')).name}`" for i in index]
+
+
+def save_figure(fig, path, dpi=110):
+    """Lays the figure out, writes it and frees it (matplotlib is imported by the caller)."""
+    import matplotlib.pyplot as plt
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
 
 
 def read_csv(path):

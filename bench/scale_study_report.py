@@ -26,7 +26,8 @@ import statistics
 import sys
 import tomllib
 
-from report_tools import ROOT, arguments, fmt, mean_se, number, read_csv, splice_section, t975, write_csv
+from report_tools import (ROOT, arguments, fmt, mean_se, number, read_csv, save_figure, splice_section,
+                          sweep_file_names, t975, write_csv)
 
 ARGS, DOC = arguments(sys.argv[1:])
 SWEEPS = [pathlib.Path(a) for a in ARGS]
@@ -268,9 +269,7 @@ def figures(cases, groups, t2, e16, law, paper_fits):
         ax.set_ylabel("axial strain")
         ax.set_title(f"{profile}: {FIG21_STRESS_MPA} MPa, mean and seed range")
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(DOC / "scale_study_fig21.png", dpi=110)
-    plt.close(fig)
+    save_figure(fig, DOC / "scale_study_fig21.png")
 
     # Fig. 22: sub-clusters per scale, and grading before and after / d_max (seed 1).
     fig, (ax_n, ax_g) = plt.subplots(1, 2, figsize=(12, 4.5))
@@ -299,9 +298,7 @@ def figures(cases, groups, t2, e16, law, paper_fits):
     ax_g.set_ylabel("percent passing")
     ax_g.set_title(f"{profiles[0]}, {FIG21_STRESS_MPA} MPa, seed {shown_seed}")
     ax_g.legend(fontsize=6, ncol=2)
-    fig.tight_layout()
-    fig.savefig(DOC / "scale_study_fig22.png", dpi=110)
-    plt.close(fig)
+    save_figure(fig, DOC / "scale_study_fig22.png")
 
     # Fig. 23: lambda_t against stress per scale, the pooled Eq. 15 fits; the paper's dashed.
     fig, axes = plt.subplots(1, len(profiles), figsize=(6.5 * len(profiles), 4.5), squeeze=False)
@@ -324,9 +321,7 @@ def figures(cases, groups, t2, e16, law, paper_fits):
         ax.set_ylabel("lambda_t (fixed window, mean of seeds)")
         ax.set_title(f"{profile}: Eq. 15 fits; dashed: paper, Table 2")
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(DOC / "scale_study_fig23.png", dpi=110)
-    plt.close(fig)
+    save_figure(fig, DOC / "scale_study_fig23.png")
 
     # Fig. 24: lambda_t of the refitted Eq. 16 (and of the paper's) against the simulated.
     fig, axes = plt.subplots(1, len(profiles), figsize=(6.5 * len(profiles), 4.5), squeeze=False)
@@ -348,14 +343,11 @@ def figures(cases, groups, t2, e16, law, paper_fits):
         ax.set_ylabel("lambda_t of Eq. 16")
         ax.set_title(profile)
         ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(DOC / "scale_study_fig24.png", dpi=110)
-    plt.close(fig)
+    save_figure(fig, DOC / "scale_study_fig24.png")
 
 
 def write_markdown(cases, groups, t2, e16):
-    files = [json.loads((s / "sweep.json").read_text()).get("sweep_file", "") for s in SWEEPS]
-    names = ", ".join(f"`{pathlib.Path(f).name}`" for f in files)
+    names = ", ".join(sweep_file_names(SWEEPS))
     lines = [
         "# The scale study (the paper's Sect. 6)",
         "",

@@ -1,6 +1,6 @@
 #include "relax/damped_dynamics.h"
 
-#include "relax/quasi_static.h"
+#include "relax/soft_balance.h"
 #include "units/stop_request.h"
 
 #include <algorithm>
@@ -82,12 +82,8 @@ DampedDynamicsReport relaxDampedDynamics(World &world, const DampedDynamicsDef &
       spin[id] += dt * locallyDamped(loads.fragment_Nm[id], spin[id], alpha) / inertia[id];
       moved.fragment_m[id] = dt * velocity[id];
       moved.fragment_rad[id] = dt * spin[id];
-      if (moved.fragment_m[id].isZero(0.0) && moved.fragment_rad[id] == 0.0) continue;
-      largest_step_m = std::max(largest_step_m, moved.fragment_m[id].norm() +
-                                                    std::abs(moved.fragment_rad[id]) * radius[id]);
-      centre[id] += moved.fragment_m[id];
-      angle[id] += moved.fragment_rad[id];
-      world.placeFragment(id, centre[id], angle[id]);
+      largest_step_m = std::max(largest_step_m, detail::moveFragment(world, id, moved, radius[id],
+                                                                     centre[id], angle[id]));
     }
     if (servo) {
       // PFC's servo: a velocity that would remove servo_gain of the force

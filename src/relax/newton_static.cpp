@@ -162,9 +162,7 @@ QuasiStaticReport relaxNewton(World &world, const QuasiStaticDef &def,
       }
       moved.fragment_m[id] = move;
       moved.fragment_rad[id] = arc / radius[id];
-      centre[id] += move;
-      angle[id] += moved.fragment_rad[id];
-      world.placeFragment(id, centre[id], angle[id]);
+      detail::moveFragment(world, id, moved, radius[id], centre[id], angle[id]);
       bodies.ever_moved[id] = 1;
     }
     if (servo) {

@@ -209,12 +209,10 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
 
     double largest_step_m = platen_moves ? std::abs(moved.boundary_y_m[platen.boundary]) : 0.0;
     for (int id : movers) {
-      if (moved.fragment_m[id].isZero(0.0) && moved.fragment_rad[id] == 0.0) continue;
-      largest_step_m = std::max(largest_step_m, moved.fragment_m[id].norm() +
-                                                    std::abs(moved.fragment_rad[id]) * radius[id]);
-      centre[id] += moved.fragment_m[id];
-      angle[id] += moved.fragment_rad[id];
-      world.placeFragment(id, centre[id], angle[id]);
+      const double reach_m =
+          detail::moveFragment(world, id, moved, radius[id], centre[id], angle[id]);
+      if (reach_m == 0.0) continue;
+      largest_step_m = std::max(largest_step_m, reach_m);
       ever_moved[id] = 1;
     }
     if (platen_moves && moved.boundary_y_m[platen.boundary] != 0.0) {

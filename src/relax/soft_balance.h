@@ -1,7 +1,9 @@
 // The bodies of a soft-contact solve and the balance test the minimisers
 // share (FIRE in quasi_static.cpp, Newton in newton_static.cpp): poses and
 // masses read once, the increments the tangential springs stretch by, the
-// loads of the last pass, and the residuals as shares of their tolerance.
+// loads of the last pass, and the residuals as shares of their tolerance;
+// and the move of a body by its increment, which the damped dynamics
+// (damped_dynamics.cpp) shares too.
 #pragma once
 
 #include "relax/quasi_static.h"
@@ -10,6 +12,19 @@
 #include <cmath>
 
 namespace rc::detail {
+
+/// Moves fragment id by its increment in `moved`: its pose, kept in centre
+/// and angle, and its body in the world. Returns how far the move reaches,
+/// centre travel plus rotation x radius_m (its bounding radius); 0, and
+/// nothing done, for no increment.
+inline double moveFragment(World &world, int id, const BodyIncrements &moved, double radius_m,
+                           Vec2 &centre, double &angle) {
+  if (moved.fragment_m[id].isZero(0.0) && moved.fragment_rad[id] == 0.0) return 0.0;
+  centre += moved.fragment_m[id];
+  angle += moved.fragment_rad[id];
+  world.placeFragment(id, centre, angle);
+  return moved.fragment_m[id].norm() + std::abs(moved.fragment_rad[id]) * radius_m;
+}
 
 struct SoftBodies {
   SoftBodies(World &world, const QuasiStaticDef &def, const QuasiStaticPlaten &platen)

@@ -60,6 +60,8 @@ struct OedometerDef {
   /// box, and the numerical lengths (Box2D's unit, the platen's gap and side
   /// clearance, the solvers' carry travel). Typically sample.scale, 1 to 12.
   double copy_scale = 0.0;
+  /// Multiplies the numerics' lengths in metres: copy_scale, or 1.
+  double lengthScale() const { return copy_scale > 0.0 ? copy_scale : 1.0; }
   std::vector<std::string> shapes = {"a", "b", "c", "d"}; ///< equal shares by number
   CellShape cell_shape = CellShape::hexagon;
   double target_porosity = 0.33; ///< sets the solid area: (1 - n) W H

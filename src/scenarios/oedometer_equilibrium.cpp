@@ -13,7 +13,7 @@ void OedometerTest::makeRelaxers() {
   const double W = def_.width_m;
   RelaxDef relax = def_.relax;
   relax.reference_length_m = min_cell_radius_m_;
-  relax.length_scale = lengthScale();
+  relax.length_scale = def_.lengthScale();
   relax.stress_Pa = def_.stress_Pa;
   relax.stiffness = def_.contact;
   relax.container_min_m = Vec2(0.0, 0.0); // walls and the bottom platen: no centre beyond them

@@ -54,7 +54,7 @@ void OedometerTest::build() {
   const double prep_step_s = std::sqrt(def_.step_ratio * min_cell_radius_m_ / prep_accel);
 
   // Lengths of the numerics at unit scale times L: a scaled copy is exactly similar.
-  const double L = lengthScale();
+  const double L = def_.lengthScale();
   WorldDef world_def;
   world_def.scale = Scale::forSmallestCellRadius(min_cell_radius_m_ / L).lengthsTimes(L);
   world_def.scale.box2d_time_per_second = (1.0 / 60.0) / prep_step_s; // Box2D sees dt = 1/60

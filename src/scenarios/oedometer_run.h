@@ -71,8 +71,6 @@ private:
   /// The specimen of def_.copy_scale: prepared at unit scale, every length
   /// then times copy_scale (OedometerDef::copy_scale).
   std::vector<PlacedParticle> scaledCopy(double &region_height_m);
-  /// Multiplies the numerics' lengths in metres: def_.copy_scale, or 1.
-  double lengthScale() const { return def_.copy_scale > 0.0 ? def_.copy_scale : 1.0; }
   long loadTo(double stress_Pa);
   long settleEquilibrium(Relaxer &relaxer);
   /// Enters a stage of OedometerHooks::stage, and the settle callback that

@@ -180,7 +180,7 @@ std::vector<PlacedParticle> specimenParticles(const OedometerDef &def, const nlo
   };
   // Another cell shape is allowed: the same particles (shape, size, pose,
   // cracks) with disk instead of hexagon cells, or back, re-settled.
-  const double platen_gap_m = kPlatenStartGap_m * (def.copy_scale > 0.0 ? def.copy_scale : 1.0);
+  const double platen_gap_m = kPlatenStartGap_m * def.lengthScale();
   std::vector<PlacedParticle> particles;
   try {
     if (!j.is_object() || j.value("format", "") != "rockcreep-specimen")
