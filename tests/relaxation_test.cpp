@@ -561,26 +561,32 @@ TEST(QuasiStatic, NewtonSlidesAtTheFrictionLimit) {
   }
 }
 
-// After a split, Newton, and FIRE with the affine step, reach plain FIRE's
-// state from the same start: the platen's settlement within 1e-3 of it and
-// every piece within 1e-8 m (each balances to 1e-6 of the loads). Friction
-// 10 everywhere, so that no contact slides: where one slides the answer
-// depends on the path (friction 0.7, a cut at 17 degrees from vertical:
-// Newton's settlement 4 % off FIRE's, both balanced), and the ensemble
-// bench is the comparison that counts. Measured: FIRE 150 iterations, with
-// the affine step 140, Newton 3.
-TEST(QuasiStatic, NewtonAndAffineReachFiresStateAfterASplit) {
+// After a split, Newton, FIRE with the affine step, and FIRE with ten times
+// the default travel between collision passes (10 um: two bodies closing
+// by 20 um, the reach of Box2D's manifolds, are still seen) reach plain
+// FIRE's state from the same start: the platen's settlement within 1e-3 of
+// it and every piece within 1e-8 m (each balances to 1e-6 of the loads).
+// Friction 10 everywhere, so that no contact slides: where one slides the
+// answer depends on the path (friction 0.7, a cut at 17 degrees from
+// vertical: Newton's settlement 4 % off FIRE's, both balanced), and the
+// ensemble bench is the comparison that counts. Measured: a settlement of
+// 7 um; FIRE 150 iterations, with the affine step 140, Newton 4, with the
+// long carry 170 (no collision pass for travel, against about 7).
+TEST(QuasiStatic, NewtonAffineAndLongCarryReachFiresStateAfterASplit) {
   struct Variant {
     const char *name;
     QuasiStaticSolver solver;
     bool affine;
+    double carry_travel_m;
   };
-  const Variant variants[] = {{"fire", QuasiStaticSolver::fire, false},
-                              {"fire, affine", QuasiStaticSolver::fire, true},
-                              {"newton", QuasiStaticSolver::newton, false}};
-  double settlement_m[3] = {0.0, 0.0, 0.0};
-  std::vector<Vec2> pieces[3];
-  for (int k = 0; k < 3; ++k) {
+  const Variant variants[] = {{"fire", QuasiStaticSolver::fire, false, 1e-6},
+                              {"fire, affine", QuasiStaticSolver::fire, true, 1e-6},
+                              {"newton", QuasiStaticSolver::newton, false, 1e-6},
+                              {"fire, carry 10 um", QuasiStaticSolver::fire, false, 1e-5}};
+  constexpr int kVariants = 4;
+  double settlement_m[kVariants] = {};
+  std::vector<Vec2> pieces[kVariants];
+  for (int k = 0; k < kVariants; ++k) {
     SCOPED_TRACE(variants[k].name);
     PlatenScene scene(10.0);
     scene.world->setFragmentFriction(10.0);
@@ -594,6 +600,7 @@ TEST(QuasiStatic, NewtonAndAffineReachFiresStateAfterASplit) {
     splitFirstFragment(world, CrackLine{Vec2(0.0, 0.0005), Vec2(1.0, 0.0)});
     def.quasi_static_solver = variants[k].solver;
     def.quasi_static_affine = variants[k].affine;
+    def.quasi_static_carry_travel_m = variants[k].carry_travel_m;
     Relaxer relaxer(world, def, scene.target());
     const RelaxReport report = relaxer.relaxAfterChange();
     ASSERT_TRUE(report.converged);
@@ -601,7 +608,7 @@ TEST(QuasiStatic, NewtonAndAffineReachFiresStateAfterASplit) {
     for (int id : world.aliveFragments()) pieces[k].push_back(world.fragmentCentre_m(id));
   }
   EXPECT_GT(settlement_m[0], 0.0);
-  for (int k = 1; k < 3; ++k) {
+  for (int k = 1; k < kVariants; ++k) {
     SCOPED_TRACE(variants[k].name);
     EXPECT_NEAR(settlement_m[k], settlement_m[0], 1e-3 * settlement_m[0]);
     ASSERT_EQ(pieces[k].size(), pieces[0].size());

@@ -50,9 +50,13 @@ struct QuasiStaticDef {
   /// contact points are carried by the bodies' increments
   /// (ContactGeometry::carry). Collided again sooner once a body may have
   /// travelled carry_travel_m (a new contact can then have begun), and
-  /// before a balance found on carried geometry is accepted.
+  /// before a balance found on carried geometry is accepted. Box2D's
+  /// manifolds reach 20 um beyond the surfaces (sample.scale 1), so two
+  /// bodies closing by twice the travel are still seen; 4 um halved the
+  /// relaxation time against 1 um with the same ensemble statistics
+  /// (docs/numerics.md "Travel between collision passes").
   int collide_every = 10;
-  double carry_travel_m = 1e-6;
+  double carry_travel_m = 4e-6;
   /// Move only the bodies out of balance, and those their motion puts out of
   /// balance, instead of every body: the cost of a relaxation then goes with
   /// the region a change disturbs. Converged when a pass over every contact

@@ -222,7 +222,7 @@ QuasiStaticReport Relaxer::quasiStatic(RelaxReport &report, bool local) {
   def.collide_every = def_.quasi_static_collide_every;
   def.solver = def_.quasi_static_solver;
   def.affine = def_.quasi_static_affine;
-  def.carry_travel_m *= def_.length_scale;
+  def.carry_travel_m = def_.quasi_static_carry_travel_m * def_.length_scale;
   def.max_step_m *= def_.length_scale;
   const QuasiStaticReport qs =
       relaxQuasiStatic(world_, def, {platen_.boundary, platen_.applied_force_N});

@@ -257,6 +257,11 @@ std::vector<ParamSpec> oedometerParams() {
                    "between the contact points move with the bodies (1: collide every "
                    "iteration, as the reference does)",
                    d.relax.quasi_static_collide_every, 1, 1000),
+      numberParam("numerics.quasi_static_carry_travel_m", "m",
+                  "quasi_static profile, fire: a collision pass once any body may have moved "
+                  "this far since the last one (Box2D's manifolds reach 20 um beyond the "
+                  "surfaces at sample.scale 1, so two bodies closing by twice this are seen)",
+                  d.relax.quasi_static_carry_travel_m, 1e-9, 1e-5),
       numberParam("numerics.strain_tolerance", "",
                   "equilibrium (Box2D and paper profiles): strain increment of a check interval "
                   "/ accumulated strain (the paper's 1e-3)",
@@ -444,6 +449,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   relax.quasi_static_tolerance = p.number("numerics.quasi_static_tolerance");
   relax.quasi_static_local = p.flag("numerics.quasi_static_local");
   relax.quasi_static_collide_every = int(p.integer("numerics.quasi_static_collide_every"));
+  relax.quasi_static_carry_travel_m = p.number("numerics.quasi_static_carry_travel_m");
   relax.quasi_static_solver = p.text("numerics.quasi_static_solver") == "newton"
                                   ? QuasiStaticSolver::newton
                                   : QuasiStaticSolver::fire;
