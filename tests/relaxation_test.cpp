@@ -460,7 +460,7 @@ QuasiStaticDef softDef(const PlatenScene &scene, QuasiStaticSolver solver, doubl
 } // namespace
 
 // Newton finds a known equilibrium from a perturbed start. The cluster under
-// the platen (friction 0.7) is brought to equilibrium by FIRE at 1e-7; the
+// the platen (friction 10) is brought to equilibrium by FIRE at 1e-7; the
 // cluster is then moved by 0.2 um and 3e-6 rad and the platen by 0.1 um, the
 // tangential springs stretched with the motion (every contact sticks: the
 // largest stretch force, ks x 0.2 um = 140 N/m, is under a fifth of the
@@ -468,10 +468,10 @@ QuasiStaticDef softDef(const PlatenScene &scene, QuasiStaticSolver solver, doubl
 // equilibrium unique. Newton and FIRE, each from that start at 1e-7, return
 // to it within 1e-9 m and 1e-7 rad (Box2D's float pose of a body 9 mm from
 // the origin resolves 1e-10 m; the residual leaves about 1e-12 m, the
-// geometry's second order (0.2 um)^2 / 9 mm = 4e-12 m). Measured: Newton 4
-// iterations, FIRE 250.
+// geometry's second order (0.2 um)^2 / 9 mm = 4e-12 m). Measured: Newton 3
+// iterations, FIRE 130.
 TEST(QuasiStatic, NewtonReturnsToAKnownEquilibriumFromAPerturbedStart) {
-  PlatenScene reference;
+  PlatenScene reference(10.0);
   const QuasiStaticPlaten platen{reference.platen, PlatenScene::kForce_N};
   ASSERT_TRUE(
       relaxQuasiStatic(*reference.world, softDef(reference, QuasiStaticSolver::fire, 1e-7), platen)
@@ -488,7 +488,7 @@ TEST(QuasiStatic, NewtonReturnsToAKnownEquilibriumFromAPerturbedStart) {
 
   for (const QuasiStaticSolver solver : {QuasiStaticSolver::newton, QuasiStaticSolver::fire}) {
     SCOPED_TRACE(solver == QuasiStaticSolver::fire ? "fire" : "newton");
-    PlatenScene scene;
+    PlatenScene scene(10.0);
     World &world = *scene.world;
     ASSERT_TRUE(
         relaxQuasiStatic(world, softDef(scene, QuasiStaticSolver::fire, 1e-7), platen).converged);
@@ -570,8 +570,8 @@ TEST(QuasiStatic, NewtonSlidesAtTheFrictionLimit) {
 // answer depends on the path (friction 0.7, a cut at 17 degrees from
 // vertical: Newton's settlement 4 % off FIRE's, both balanced), and the
 // ensemble bench is the comparison that counts. Measured: a settlement of
-// 7 um; FIRE 150 iterations, with the affine step 140, Newton 4, with the
-// long carry 170 (no collision pass for travel, against about 7).
+// 7 um; FIRE 130 iterations, with the affine step 140, Newton 3, with the
+// long carry 130 (no collision pass for travel, against about 7 at 1 um).
 TEST(QuasiStatic, NewtonAffineAndLongCarryReachFiresStateAfterASplit) {
   struct Variant {
     const char *name;

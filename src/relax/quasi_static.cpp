@@ -18,9 +18,11 @@ constexpr double kStepCut = 0.5;
 constexpr double kMixStart = 0.1;
 constexpr double kMixDecay = 0.99;
 // Time steps in units of 1 / the natural frequency that the numerical masses
-// give every body (explicit integration is stable below 2).
+// give every body (explicit integration is stable below 2). Up to 1.5: 32 %
+// fewer iterations than 1.0 on the 200 mm specimen, none fewer at 1.9
+// (docs/numerics.md "FIRE's largest step").
 constexpr double kStartStep = 0.25;
-constexpr double kMaxStep = 1.0;
+constexpr double kMaxStep = 1.5;
 constexpr double kMinStep = 0.005;
 
 } // namespace
