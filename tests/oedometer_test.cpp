@@ -209,8 +209,9 @@ TEST(BondLoads, MinEnergyDoesNotDependOnBox2dForcesAndScalesWithStress) {
 
 TEST(Oedometer, SavedSpecimenStartsAnotherStressLevel) {
   // A specimen prepared and saved once, then loaded for a second run at another
-  // stress: same particles and solid, the same height after re-settling
-  // (relative 1e-3: Box2D's warm start is not saved), and no deposition steps.
+  // stress: same particles and solid, and no preparation steps: the saved
+  // state is the first run's prepared one, the platen where it rested (the
+  // same height to 1e-6: Box2D's float position of the platen).
   const auto path = (std::filesystem::temp_directory_path() / "rc_specimen.json").string();
   OedometerDef first = tinySpecimen({"test.max_events=1"});
   first.specimen_out = path;
@@ -221,7 +222,9 @@ TEST(Oedometer, SavedSpecimenStartsAnotherStressLevel) {
   EXPECT_EQ(a.particles, b.particles);
   EXPECT_EQ(a.cells, b.cells);
   EXPECT_DOUBLE_EQ(a.solid_area_m2, b.solid_area_m2);
-  EXPECT_NEAR(b.initial_height_m, a.initial_height_m, 1e-3 * a.initial_height_m);
+  EXPECT_NEAR(b.initial_height_m, a.initial_height_m, 1e-6 * a.initial_height_m);
+  EXPECT_DOUBLE_EQ(b.preparation_porosity, a.preparation_porosity);
+  EXPECT_EQ(b.preparation_steps, 0);
   // A wrong width is refused with the file and key named.
   OedometerDef wrong = tinySpecimen({"test.max_events=1", "sample.width_m=0.04"});
   wrong.specimen_in = path;

@@ -31,7 +31,7 @@ void OedometerTest::build() {
   else if (def_.specimen_in.empty())
     particles = drawSpecimen(def_, rng_, region_height_m);
   else
-    particles = readSpecimen(def_, region_height_m);
+    particles = readSpecimen(def_, region_height_m, &saved_at_rest_);
 
   const double unit_cell_area = makeCluster("hex61", 1.0, def_.cell_shape).cellArea_m2(); // D = 1 m
   double solid = 0.0, d_min = 1e300;
@@ -196,6 +196,10 @@ long OedometerTest::prepare() {
     if (def_.copy_scale > 0.0) {
       steps += copied_preparation_steps_;
       result_.preparation_end_stress_Pa = copied_preparation_end_stress_Pa_;
+    } else if (saved_at_rest_) {
+      // A saved specimen of the same cells is its run's prepared state, the
+      // platen where it rested: settling it again costs nearly a deposition
+      // (Box2D's rigid contacts creep) and only moves it within that creep.
     } else {
       world_->setBoundaryForce(top_, -(applied_force_N_ - weight_N));
       steps += settleEquilibrium(*preparation_relaxer_);

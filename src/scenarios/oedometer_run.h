@@ -122,6 +122,8 @@ private:
   /// A scaled copy's unit-scale preparation: its steps and final platen stress.
   long copied_preparation_steps_ = 0;
   double copied_preparation_end_stress_Pa_ = 0.0;
+  /// sample.specimen_in of the same cell shape: the saved prepared state, not settled again.
+  bool saved_at_rest_ = false;
   std::vector<double>
       drawn_half_length_m_; ///< per particle, per bond, as drawn (flattened offsets)
   std::vector<int> bond_offset_;

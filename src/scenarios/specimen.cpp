@@ -156,7 +156,8 @@ std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
   return particles;
 }
 
-std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region_height_m) {
+std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region_height_m,
+                                         bool *same_cells) {
   const std::string &path = def.specimen_in;
   std::string text;
   try {
@@ -170,11 +171,13 @@ std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region
   } catch (const nlohmann::json::exception &e) {
     throw ScenarioError(fmt::format("{} (key 'sample.specimen_in'): not JSON: {}", path, e.what()));
   }
-  return specimenParticles(def, j, path + " (key 'sample.specimen_in')", region_height_m);
+  return specimenParticles(def, j, path + " (key 'sample.specimen_in')", region_height_m,
+                           same_cells);
 }
 
 std::vector<PlacedParticle> specimenParticles(const OedometerDef &def, const nlohmann::json &j,
-                                              const std::string &source, double &region_height_m) {
+                                              const std::string &source, double &region_height_m,
+                                              bool *same_cells) {
   auto fail = [&](const std::string &what) {
     throw ScenarioError(fmt::format("{}: {}", source, what));
   };
@@ -193,6 +196,7 @@ std::vector<PlacedParticle> specimenParticles(const OedometerDef &def, const nlo
       fail(fmt::format("specimen width {} m differs from sample.width_m = {} m", width_m,
                        def.width_m));
     region_height_m = j.at("top_platen_y_m").get<double>() - platen_gap_m;
+    if (same_cells) *same_cells = j.value("cell_shape", "") == toString(def.cell_shape);
     for (const auto &p : j.at("particles")) {
       ClusterGeometry geometry = makeCluster(p.at("shape").get<std::string>(),
                                              p.at("diameter_m").get<double>(), def.cell_shape);

@@ -49,18 +49,21 @@ std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
 /// Reads the specimen file def.specimen_in (cells of def.cell_shape, which may
 /// differ from the saved one; the width must equal def.width_m); every bond
 /// intact. region_height_m receives the saved top platen height less
-/// kPlatenStartGap_m.
+/// kPlatenStartGap_m; same_cells, if given, whether the saved cells are of
+/// def.cell_shape (then the particles are the saved run's prepared state, at rest).
 /// Throws ScenarioError naming the file and the key 'sample.specimen_in' for
 /// another format or version, and for impossible contents: a crack longer than
 /// its particle (half-length outside 0 to D/2), a particle outside the box
 /// (0 <= x <= W, 0 <= y <= the platen), particles overlapping by more than a
 /// quarter of a cell spacing.
-std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region_height_m);
+std::vector<PlacedParticle> readSpecimen(const OedometerDef &def, double &region_height_m,
+                                         bool *same_cells = nullptr);
 /// readSpecimen's reading and checks on a specimen already parsed; source
 /// names it in the errors.
 std::vector<PlacedParticle> specimenParticles(const OedometerDef &def,
                                               const nlohmann::json &specimen,
-                                              const std::string &source, double &region_height_m);
+                                              const std::string &source, double &region_height_m,
+                                              bool *same_cells = nullptr);
 
 /// A prepared specimen as the specimen file holds it (writeSpecimen's contents).
 nlohmann::json specimenJson(const World &world, double width_m, CellShape cell_shape,
