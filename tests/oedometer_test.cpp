@@ -1,4 +1,5 @@
 #include "scenarios/oedometer_scenario.h"
+#include "scenarios/specimen.h"
 
 #include <gtest/gtest.h>
 
@@ -432,4 +433,79 @@ TEST(Oedometer, OverlapLimitIsTheKeys) {
   const OedometerResult fine = runOedometer(tinySpecimen({"test.max_events=1"}), 1);
   ASSERT_FALSE(fine.creep.empty());
   EXPECT_LT(fine.creep.front().max_overlap_m, 0.5 * cellRadiusForDiameter_m(0.005));
+}
+
+TEST(Specimen, BallisticPlacementIsARestingPackingOfTheDrawnParticles) {
+  // The default small specimen (about 110 clusters): bounding circles that do
+  // not overlap, inside the box, the solid area the grading drew, a column
+  // near its deposited height; the same seed places the same specimen.
+  const RunContext context =
+      resolveScenario(scenario("oedometer_small.toml"), {"sample.placement=ballistic"}, "unused");
+  const OedometerDef def = oedometerDef(context.params, context.scenario_file);
+  ASSERT_EQ(def.placement, Placement::ballistic);
+  struct Circle {
+    Vec2 centre;
+    double radius;
+  };
+  auto place = [&](std::uint64_t seed, double &height_m, std::vector<PlacedParticle> &out) {
+    Rng rng(seed, 0);
+    out = drawSpecimen(def, rng, height_m);
+  };
+  double height_m = 0.0, again_m = 0.0, other_seed_m = 0.0;
+  std::vector<PlacedParticle> placed, again, other;
+  place(1, height_m, placed);
+  place(1, again_m, again);
+  place(2, other_seed_m, other);
+  ASSERT_GT(placed.size(), 50u);
+
+  const double unit_cell_area = makeCluster("hex61", 1.0, def.cell_shape).cellArea_m2();
+  double solid_m2 = 0.0, drawn_m2 = 0.0, top_m = 0.0;
+  std::vector<Circle> circles;
+  for (const PlacedParticle &p : placed) {
+    const ClusterGeometry &g = p.particle.geometry;
+    solid_m2 += g.cellCount() * g.cellArea_m2();
+    drawn_m2 += g.cellCount() * unit_cell_area * g.diameter_m * g.diameter_m;
+    Vec2 centroid = Vec2::Zero();
+    for (const Vec2 &c : g.cell_centres_m) centroid += c;
+    centroid /= g.cellCount();
+    double radius = 0.0;
+    for (const Vec2 &c : g.cell_centres_m)
+      radius = std::max(radius, (c - centroid).norm() + g.cellExtent_m());
+    circles.push_back({p.pose.toWorld(centroid), radius});
+    for (const Vec2 &c : g.cell_centres_m) {
+      const Vec2 w = p.pose.toWorld(c);
+      EXPECT_GE(w.x(), 0.0);
+      EXPECT_LE(w.x(), def.width_m);
+      EXPECT_GE(w.y(), 0.0);
+      top_m = std::max(top_m, w.y());
+    }
+  }
+  for (std::size_t i = 0; i < circles.size(); ++i) {
+    EXPECT_GE(circles[i].centre.x() - circles[i].radius, -1e-12);
+    EXPECT_LE(circles[i].centre.x() + circles[i].radius, def.width_m + 1e-12);
+    EXPECT_GE(circles[i].centre.y() - circles[i].radius, -1e-12);
+    for (std::size_t k = i + 1; k < circles.size(); ++k)
+      EXPECT_GE((circles[i].centre - circles[k].centre).norm(),
+                (circles[i].radius + circles[k].radius) * (1.0 - 1e-9))
+          << "circles " << i << " and " << k;
+  }
+  // The cells' own area is the grading's area formula; the drawn solid fills
+  // (1 - n) W H to within one particle.
+  EXPECT_NEAR(solid_m2, drawn_m2, 1e-9 * drawn_m2);
+  EXPECT_NEAR(drawn_m2, (1.0 - def.target_porosity) * def.width_m * def.height_m, 0.05 * drawn_m2);
+  EXPECT_LE(top_m, height_m + 1e-12);
+  // A packing, not a loose cloud: 1.6 times the target height for seed 1 (the
+  // bounding circles are loose on the clusters), below the random sequential
+  // placement's region, (1 - n) / 0.25 = 2.7 times it.
+  EXPECT_LT(height_m, 1.8 * def.height_m);
+  EXPECT_GT(height_m, def.height_m);
+
+  ASSERT_EQ(again.size(), placed.size());
+  EXPECT_EQ(again_m, height_m);
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    EXPECT_EQ(again[i].pose.position_m, placed[i].pose.position_m);
+    EXPECT_EQ(again[i].pose.angle_rad, placed[i].pose.angle_rad);
+    EXPECT_EQ(again[i].particle.crack_half_length_m, placed[i].particle.crack_half_length_m);
+  }
+  EXPECT_NE(other_seed_m, height_m);
 }

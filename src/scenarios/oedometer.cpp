@@ -29,6 +29,20 @@ const char *toString(Preparation preparation) {
   return preparation == Preparation::deposit ? "deposit" : "target_porosity";
 }
 
+bool parsePlacement(std::string_view text, Placement &out) {
+  if (text == "ballistic")
+    out = Placement::ballistic;
+  else if (text == "random_sequential")
+    out = Placement::random_sequential;
+  else
+    return false;
+  return true;
+}
+
+const char *toString(Placement placement) {
+  return placement == Placement::ballistic ? "ballistic" : "random_sequential";
+}
+
 namespace detail {
 
 long OedometerTest::prepareOnly(const std::string &vtk_dir) {

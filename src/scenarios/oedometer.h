@@ -46,6 +46,20 @@ enum class Preparation {
 bool parsePreparation(std::string_view text, Preparation &out);
 const char *toString(Preparation preparation);
 
+/// Where drawn particles start, before the deposition (drawSpecimen).
+enum class Placement {
+  /// "ballistic": a geometric deposition of the bounding circles in random
+  /// order, each dropped at a random x and rolled down over the ones below
+  /// until it rests on two of them, a wall or the bottom: a column near its
+  /// final height, so Box2D only settles it.
+  ballistic,
+  /// "random_sequential": random sequential placement, largest first, in a
+  /// tall loose region (solid fraction 0.25) that Box2D deposits.
+  random_sequential
+};
+bool parsePlacement(std::string_view text, Placement &out);
+const char *toString(Placement placement);
+
 /// Everything one oedometer run needs. Defaults: the paper's Table 1.
 struct OedometerDef {
   double width_m = 0.2;     ///< specimen width (and wall spacing)
@@ -66,6 +80,7 @@ struct OedometerDef {
   CellShape cell_shape = CellShape::hexagon;
   double target_porosity = 0.33; ///< sets the solid area: (1 - n) W H
   Preparation preparation = Preparation::deposit;
+  Placement placement = Placement::random_sequential; ///< the particles' start before deposition
   double density_kg_per_m3 = 2640.0;
   double gravity_m_per_s2 = 9.81;
   BondStiffness bond{7e8, 7e8};

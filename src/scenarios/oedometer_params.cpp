@@ -109,6 +109,13 @@ std::vector<ParamSpec> oedometerParams() {
                   "there (the paper's Sect. 5.2), the stress doubled up to test.stress_Pa while "
                   "the packing rests looser",
                   toString(d.preparation), {"deposit", "target_porosity"}),
+      choiceParam("sample.placement",
+                  "where the drawn particles start before the deposition: ballistic, their "
+                  "bounding circles dropped one by one in random order at a random x and rolled "
+                  "down onto the ones below (a column near its final height, a short Box2D "
+                  "settle); random_sequential, placed at random without overlap, largest first, "
+                  "in a region four times the solid area (a tall loose column Box2D deposits)",
+                  toString(d.placement), {"ballistic", "random_sequential"}),
       numberParam("contact.friction", "", "fragment-fragment friction coefficient", d.friction, 0.0,
                   10.0),
       numberParam("contact.wall_friction", "", "wall and platen friction coefficient",
@@ -412,6 +419,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   d.preparation_stress_Pa = p.number("sample.preparation_stress_Pa");
   d.preparation_friction = p.number("sample.preparation_friction");
   parsePreparation(p.text("sample.preparation"), d.preparation);
+  parsePlacement(p.text("sample.placement"), d.placement);
   d.friction = p.number("contact.friction");
   d.wall_friction = p.number("contact.wall_friction");
   d.bond = bondStiffnessFrom(p);

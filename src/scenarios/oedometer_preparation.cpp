@@ -26,6 +26,7 @@ void OedometerTest::build() {
   std::vector<PlacedParticle> particles;
   // region_height_m: top of the region the particles occupy; the platen starts 1 mm above it.
   double region_height_m = 0.0;
+  platen_head_start_m_ = 0.0;
   if (def_.copy_scale > 0.0)
     particles = scaledCopy(region_height_m);
   else if (def_.specimen_in.empty())
@@ -41,6 +42,8 @@ void OedometerTest::build() {
     d_min = std::min(d_min, p.particle.geometry.diameter_m);
   }
   result_.solid_area_m2 = solid;
+  if (def_.copy_scale == 0.0 && def_.specimen_in.empty() && def_.placement == Placement::ballistic)
+    platen_head_start_m_ = std::max(0.0, solid / (def_.width_m * 0.25) - region_height_m);
   min_cell_radius_m_ = cellRadiusForDiameter_m(d_min);
 
   // Numerical step from the stiffest demand: the smallest particle under the
@@ -171,6 +174,25 @@ long OedometerTest::prepare() {
                  result_.preparation_end_stress_Pa, def_.target_porosity);
   } else if (deposit_here) {
     world_->setBoundaryForce(top_, -(applied_force_N_ - kPreparationGravity * weight_N));
+    if (platen_head_start_m_ > 0.0) {
+      // A ballistic column starts near its deposited height, at rest. It is
+      // given the motion the random sequential placement's fall ends with (the
+      // compaction that packs the default to n = 0.27 comes from it): the
+      // particles move down at their terminal speed under the boosted gravity
+      // and the deposition's damping (at most the speed of a free fall over
+      // the head start), and the platen, undamped, at the speed its net force
+      // gives it over the head start.
+      const double g = kPreparationGravity * def_.gravity_m_per_s2;
+      double particle_speed = std::sqrt(2.0 * g * platen_head_start_m_);
+      if (def_.preparation_damping_per_step > 0.0)
+        particle_speed = std::min(particle_speed, g * world_->def().time_step_s /
+                                                      def_.preparation_damping_per_step);
+      for (int id : world_->aliveFragments())
+        world_->setFragmentVelocity(id, Vec2(0.0, -particle_speed), 0.0);
+      world_->setBoundaryVelocity(top_,
+                                  -std::sqrt(2.0 * applied_force_N_ /
+                                             world_->boundaryMass_kg(top_) * platen_head_start_m_));
+    }
     steps += settleEquilibrium(*preparation_relaxer_);
   }
   world_->setGravity(Vec2(0.0, -def_.gravity_m_per_s2));

@@ -121,6 +121,10 @@ private:
   double creep_time_step_s_ = 0.0;
   /// A scaled copy's unit-scale preparation: its steps and final platen stress.
   long copied_preparation_steps_ = 0;
+  /// Ballistic placement: how much lower the column's top is than the random
+  /// sequential placement's region would be (m); the deposition starts with
+  /// the motion that fall would have given the particles and the platen.
+  double platen_head_start_m_ = 0.0;
   double copied_preparation_end_stress_Pa_ = 0.0;
   std::vector<double>
       drawn_half_length_m_; ///< per particle, per bond, as drawn (flattened offsets)

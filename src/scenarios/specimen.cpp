@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numbers>
 
@@ -27,6 +28,143 @@ double boundingRadius_m(const ClusterGeometry &g, Vec2 &centroid) {
     radius = std::max(radius, (c - centroid).norm() + g.cellExtent_m());
   return radius;
 }
+
+// Circles in the box 0 <= x <= W, y >= 0, binned in square cells (rows added
+// as the column grows): the neighbour queries of both placements.
+class CircleGrid {
+public:
+  CircleGrid(double width_m, double cell_m)
+      : width_(width_m), cell_(cell_m > 0.0 ? cell_m : width_m),
+        columns_(std::max(1, int(std::ceil(width_m / cell_)))) {}
+
+  void add(Vec2 centre, double radius) {
+    const int row = rowOf(centre.y());
+    if (row >= rows()) cells_.resize(std::size_t(row + 1) * columns_);
+    cells_[std::size_t(row) * columns_ + columnOf(centre.x())].push_back(int(circles_.size()));
+    circles_.push_back({centre, radius});
+    max_radius_ = std::max(max_radius_, radius);
+  }
+
+  // Whether a circle there overlaps an added one: the all-pairs test, on neighbours.
+  bool overlaps(Vec2 centre, double radius) const {
+    bool hit = false;
+    forEachNear(centre, radius + max_radius_, [&](int k) {
+      const Circle &q = circles_[k];
+      hit = hit || (q.centre - centre).squaredNorm() < (q.radius + radius) * (q.radius + radius);
+    });
+    return hit;
+  }
+
+  // Where a circle of radius r dropped at x comes to rest: it falls until it
+  // touches a circle or the bottom, then rolls down over the circles it
+  // touches (steepest descent) until it rests on two on either side of its
+  // centre, on one and a wall, or on the bottom.
+  Vec2 deposit(double x, double r) const {
+    constexpr double kHalfPi = 0.5 * std::numbers::pi;
+    constexpr double kAngleTolerance = 1e-9; // rad
+    Vec2 c(x, std::numeric_limits<double>::infinity());
+    int pivot = fall(c, r, -1);
+    bool stuck = false; // the last move went nowhere
+    for (int move = 0; pivot >= 0 && move < 100000; ++move) {
+      const Vec2 p = circles_[pivot].centre;
+      const double R = circles_[pivot].radius + r;
+      const double s = c.x() >= p.x() ? 1.0 : -1.0; // away from the pivot's top
+      // Angles about the pivot from its vertical, positive in the direction of motion.
+      auto at = [&](double phi) -> Vec2 { return p + R * Vec2(s * std::sin(phi), std::cos(phi)); };
+      const double phi = std::atan2(s * (c.x() - p.x()), c.y() - p.y());
+      if (phi >= kHalfPi) { // past the pivot's equator: falls free of it
+        pivot = fall(c, r, pivot);
+        stuck = false;
+        continue;
+      }
+      double end = kHalfPi;
+      int event = -1; // -1 the equator, -2 a wall or the bottom, else a circle
+      const double bound = s > 0.0 ? width_ - r : r;
+      const double sin_wall = s * (bound - p.x()) / R;
+      if (sin_wall <= 1.0) {
+        const double phi_wall = std::max(phi, std::asin(std::max(sin_wall, -1.0)));
+        if (phi_wall < end) end = phi_wall, event = -2;
+      }
+      if (r > p.y()) {
+        const double phi_floor = std::max(phi, std::acos(std::min((r - p.y()) / R, 1.0)));
+        if (phi_floor < end) end = phi_floor, event = -2;
+      }
+      forEachNear(p, R + r + max_radius_, [&](int k) {
+        if (k == pivot) return;
+        const Vec2 q = circles_[k].centre;
+        const double Rk = circles_[k].radius + r;
+        const double d = (q - p).norm();
+        if (d >= R + Rk || d <= std::abs(R - Rk)) return;
+        // The arc of the pivot's circle inside k's: centred on k's direction.
+        const double mid = std::atan2(s * (q.x() - p.x()), q.y() - p.y());
+        const double half =
+            std::acos(std::clamp((R * R + d * d - Rk * Rk) / (2 * R * d), -1.0, 1.0));
+        for (double shift : {-2.0 * std::numbers::pi, 0.0, 2.0 * std::numbers::pi}) {
+          const double lo = mid + shift - half, hi = mid + shift + half;
+          if (hi <= phi + kAngleTolerance || lo > end) continue;
+          const double hit = std::max(lo, phi);
+          if (hit < end || (hit == end && event == -1)) end = hit, event = k;
+        }
+      });
+      const bool moved = end > phi + kAngleTolerance;
+      c = at(end);
+      if (event == -1) continue; // at the equator: falls next
+      if (event == -2) break;
+      const double qx = circles_[event].centre.x();
+      if ((qx - c.x()) * (p.x() - c.x()) < 0.0) break; // supported on either side
+      if (!moved && stuck) break;                      // wedged between the two
+      stuck = !moved;
+      pivot = event;
+    }
+    return c;
+  }
+
+private:
+  struct Circle {
+    Vec2 centre;
+    double radius;
+  };
+  int rows() const { return int(cells_.size() / columns_); }
+  int rowOf(double y) const { return std::max(0, int(std::floor(y / cell_))); }
+  int columnOf(double x) const { return std::clamp(int(std::floor(x / cell_)), 0, columns_ - 1); }
+
+  template <class F> void forEachNear(Vec2 centre, double reach, F &&f) const {
+    const int c0 = columnOf(centre.x() - reach), c1 = columnOf(centre.x() + reach);
+    const int r0 = rowOf(centre.y() - reach), r1 = std::min(rowOf(centre.y() + reach), rows() - 1);
+    for (int row = r0; row <= r1; ++row)
+      for (int column = c0; column <= c1; ++column)
+        for (int k : cells_[std::size_t(row) * columns_ + column]) f(k);
+  }
+
+  // Straight down from c to the first circle touched (its index; c moved to
+  // the contact) or to the bottom (-1), passing the circle `from`.
+  int fall(Vec2 &c, double r, int from) const {
+    double best = r; // the bottom
+    int hit = -1;
+    const int c0 = columnOf(c.x() - r - max_radius_), c1 = columnOf(c.x() + r + max_radius_);
+    const int top = std::isfinite(c.y()) ? std::min(rowOf(c.y()), rows() - 1) : rows() - 1;
+    for (int row = top; row >= 0; --row) {
+      if ((row + 1) * cell_ + r + max_radius_ < best) break; // nothing lower reaches above best
+      for (int column = c0; column <= c1; ++column)
+        for (int k : cells_[std::size_t(row) * columns_ + column]) {
+          if (k == from) continue;
+          const Circle &q = circles_[k];
+          const double reach = q.radius + r, dx = c.x() - q.centre.x();
+          if (std::abs(dx) >= reach) continue;
+          const double y = q.centre.y() + std::sqrt(reach * reach - dx * dx);
+          if (y > best && y <= c.y()) best = y, hit = k;
+        }
+    }
+    c.y() = best;
+    return hit;
+  }
+
+  double width_, cell_;
+  int columns_;
+  std::vector<std::vector<int>> cells_;
+  std::vector<Circle> circles_;
+  double max_radius_ = 0.0;
+};
 
 // A saved specimen that cannot be: cracks longer than their particle, cells
 // outside the box (0 <= x <= W, 0 <= y <= the platen), particles overlapping
@@ -117,16 +255,45 @@ std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
   double solid = 0.0;
   for (const GradedParticle &p : drawn)
     solid += cells_of[p.shape] * unit_cell_area * p.diameter_m * p.diameter_m;
+  // The largest bounding radius sizes the grid's cells; a cluster's bounding
+  // circle scales with its diameter.
+  double max_radius = 0.0;
+  for (const std::string &shape : def.shapes) {
+    Vec2 centroid;
+    max_radius =
+        std::max(max_radius, boundingRadius_m(makeCluster(shape, 1.0, def.cell_shape), centroid));
+  }
+  max_radius *= 1.0 + 1e-9;
+  max_radius *= drawn.empty() ? 0.0 : drawn.front().diameter_m;
+  const double W = def.width_m;
+  CircleGrid grid(W, 2.0 * max_radius);
+  std::vector<PlacedParticle> particles;
+
+  if (def.placement == Placement::ballistic) {
+    // Random order (largest first would sort the column by size), then
+    // each particle's cracks, angle and x in that order.
+    for (std::size_t i = drawn.size(); i > 1; --i) std::swap(drawn[i - 1], drawn[rng.below(i)]);
+    double top = 0.0;
+    for (const GradedParticle &graded : drawn) {
+      Particle particle = makeParticle(makeCluster(graded.shape, graded.diameter_m, def.cell_shape),
+                                       def.crack, rng.get());
+      Vec2 centroid;
+      const double radius = boundingRadius_m(particle.geometry, centroid);
+      const double angle = 2.0 * std::numbers::pi * rng.uniform();
+      const double x = radius + std::max(0.0, W - 2 * radius) * rng.uniform();
+      const Vec2 centre = grid.deposit(x, radius);
+      grid.add(centre, radius);
+      top = std::max(top, centre.y() + radius);
+      Pose pose{Vec2::Zero(), angle};
+      pose.position_m = centre - pose.rotateToWorld(centroid);
+      particles.push_back({std::move(particle), pose});
+    }
+    region_height_m = top;
+    return particles;
+  }
 
   // Random sequential placement of bounding circles in a tall, loose region.
-  const double W = def.width_m;
   double region_height = solid / (W * 0.25);
-  struct Placed {
-    Vec2 centre;
-    double radius;
-  };
-  std::vector<Placed> placed;
-  std::vector<PlacedParticle> particles;
   for (const GradedParticle &graded : drawn) {
     Particle particle = makeParticle(makeCluster(graded.shape, graded.diameter_m, def.cell_shape),
                                      def.crack, rng.get());
@@ -138,15 +305,9 @@ std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
       if (attempt > 0 && attempt % 400 == 0) region_height *= 1.1;
       centre = Vec2(radius + (W - 2 * radius) * rng.uniform(),
                     radius + (region_height - 2 * radius) * rng.uniform());
-      bool free = true;
-      for (const Placed &q : placed)
-        if ((q.centre - centre).squaredNorm() < (q.radius + radius) * (q.radius + radius)) {
-          free = false;
-          break;
-        }
-      if (free) break;
+      if (!grid.overlaps(centre, radius)) break;
     }
-    placed.push_back({centre, radius});
+    grid.add(centre, radius);
     // Pose: the cell centroid goes to the chosen centre.
     Pose pose{Vec2::Zero(), angle};
     pose.position_m = centre - pose.rotateToWorld(centroid);

@@ -39,10 +39,12 @@ void checkSpecimenPlausible(const OedometerDef &def, const std::string &grading_
                             std::int64_t max_cells);
 
 /// Draws particles that fill (1 - n) W H by def.grading and def.shapes, each
-/// with its virtual cracks, and places them largest first without overlap of
-/// their bounding circles in a tall region 0 <= x <= W, y >= 0; region_height_m
-/// receives that region's height. Uses rng in a fixed order: same seed, same
-/// specimen.
+/// with its virtual cracks, and places them without overlap of their bounding
+/// circles in 0 <= x <= W, y >= 0 (m) by def.placement: Placement::ballistic
+/// drops them in random order onto the ones below (a column near its
+/// deposited height), Placement::random_sequential places them largest first
+/// at random in a tall loose region. region_height_m receives the top of the
+/// region they occupy (m). Uses rng in a fixed order: same seed, same specimen.
 std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
                                          double &region_height_m);
 

@@ -430,6 +430,12 @@ void World::placeBoundary(int boundary, double y_m) {
   setPrecisePose(body, body->GetPosition().x, def_.scale.toBox2dLength(y_m), body->GetAngle());
 }
 
+void World::setBoundaryVelocity(int boundary, double velocity_y_m_per_s) {
+  const Scale &s = def_.scale;
+  boundaries_.at(boundary)->SetLinearVelocity(
+      b2Vec2(0.0f, float(velocity_y_m_per_s * s.box2d_units_per_metre / s.box2d_time_per_second)));
+}
+
 void World::setPrecisePose(b2Body *body, double x, double y, double angle) {
   auto [it, added] = precise_.try_emplace(body);
   PrecisePose &pose = it->second;

@@ -209,6 +209,9 @@ public:
   void placeFragment(int fragment, const Vec2 &centre_m, double angle_rad);
   /// Moves a force-controlled boundary to a height (its centre).
   void placeBoundary(int boundary, double y_m);
+  /// Sets a force-controlled boundary's vertical velocity, m/s (its motion
+  /// then goes on under its force).
+  void setBoundaryVelocity(int boundary, double velocity_y_m_per_s);
   /// Recomputes every manifold at the current poses and the soft-contact
   /// forces on it: the normal spring on the overlap, the tangential spring
   /// kept per manifold point (Box2D carries it over by feature id; a new point
