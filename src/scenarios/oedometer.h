@@ -51,7 +51,9 @@ enum class Placement {
   /// "ballistic": a geometric deposition of the bounding circles in random
   /// order, each dropped at a random x and rolled down over the ones below
   /// until it rests on two of them, a wall or the bottom: a column near its
-  /// final height, so Box2D only settles it.
+  /// deposited height. The deposition starts with the motion the random
+  /// sequential column's fall would have ended with: the particles at their
+  /// terminal speed, the platen at its speed after that fall.
   ballistic,
   /// "random_sequential": random sequential placement, largest first, in a
   /// tall loose region (solid fraction 0.25) that Box2D deposits.

@@ -109,13 +109,17 @@ std::vector<ParamSpec> oedometerParams() {
                   "there (the paper's Sect. 5.2), the stress doubled up to test.stress_Pa while "
                   "the packing rests looser",
                   toString(d.preparation), {"deposit", "target_porosity"}),
-      choiceParam("sample.placement",
-                  "where the drawn particles start before the deposition: ballistic, their "
-                  "bounding circles dropped one by one in random order at a random x and rolled "
-                  "down onto the ones below (a column near its final height, a short Box2D "
-                  "settle); random_sequential, placed at random without overlap, largest first, "
-                  "in a region four times the solid area (a tall loose column Box2D deposits)",
-                  toString(d.placement), {"ballistic", "random_sequential"}),
+      choiceParam(
+          "sample.placement",
+          "where the drawn particles start before the deposition: random_sequential, placed "
+          "at random without overlap, largest first, in a region four times the solid "
+          "area (a tall loose column that Box2D deposits); ballistic, their bounding "
+          "circles dropped one by one in random order at a random x and rolled down onto "
+          "the ones below (a column near its deposited height), the deposition started "
+          "with the particles at their terminal speed and the platen at the speed of its "
+          "fall from the random sequential region's top: cheaper from 300 mm up, the same "
+          "porosity, a stiffer loading (docs/numerics.md)",
+          toString(d.placement), {"ballistic", "random_sequential"}),
       numberParam("contact.friction", "", "fragment-fragment friction coefficient", d.friction, 0.0,
                   10.0),
       numberParam("contact.wall_friction", "", "wall and platen friction coefficient",

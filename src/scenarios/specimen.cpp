@@ -255,7 +255,7 @@ std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
   double solid = 0.0;
   for (const GradedParticle &p : drawn)
     solid += cells_of[p.shape] * unit_cell_area * p.diameter_m * p.diameter_m;
-  // The largest bounding radius sizes the grid's cells; a cluster's bounding
+  // The largest bounding radius sizes the grid's cells (only its speed); a cluster's bounding
   // circle scales with its diameter.
   double max_radius = 0.0;
   for (const std::string &shape : def.shapes) {
@@ -263,7 +263,6 @@ std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
     max_radius =
         std::max(max_radius, boundingRadius_m(makeCluster(shape, 1.0, def.cell_shape), centroid));
   }
-  max_radius *= 1.0 + 1e-9;
   max_radius *= drawn.empty() ? 0.0 : drawn.front().diameter_m;
   const double W = def.width_m;
   CircleGrid grid(W, 2.0 * max_radius);
