@@ -118,7 +118,7 @@ std::vector<ParamSpec> oedometerParams() {
           "the ones below (a column near its deposited height), the deposition started "
           "with the particles at their terminal speed and the platen at the speed of its "
           "fall from the random sequential region's top: cheaper from 300 mm up, the same "
-          "porosity, a stiffer loading (docs/numerics.md)",
+          "porosity, not the same loading strain on the small specimen (docs/numerics.md)",
           toString(d.placement), {"ballistic", "random_sequential"}),
       numberParam("contact.friction", "", "fragment-fragment friction coefficient", d.friction, 0.0,
                   10.0),
