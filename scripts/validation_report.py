@@ -497,7 +497,10 @@ def cmd_report():
     add("Written by `bash scripts/validate.sh OUTDIR` from the runs it made; "
         "every number below is read from those runs, ctest's log, and `data/paper_results.toml`. "
         "Running the command again skips complete runs and rewrites this file, but for sections "
-        "6-8: each comes from its own study's sweeps and script, named there, and is kept.")
+        "6-8: each comes from its own study's sweeps and script, named there, and is kept. "
+        "Those sweeps ran on builds up to commit 6199a6c, whose FIRE collided after 1 um of "
+        "travel and stepped at most 1.0 (today 4 um and 1.5: the same ensemble statistics, not "
+        "the same runs; docs/numerics.md \"Travel between collision passes\").")
     add("")
     add(f"- machine: {info.get('cpu', 'n/a')}, {info.get('cores', '?')} cores, {info.get('os', '')}, "
         f"kernel {info.get('kernel', '')}; load average at start {info.get('load_at_start', '?')}, "
