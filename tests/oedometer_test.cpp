@@ -440,6 +440,20 @@ TEST(Oedometer, OverlapLimitIsTheKeys) {
   EXPECT_LT(fine.creep.front().max_overlap_m, 0.5 * cellRadiusForDiameter_m(0.005));
 }
 
+TEST(Oedometer, IterationCapIsTheKeys) {
+  // The tiny specimen's loading from 20 kPa to 1.14 MPa takes thousands of
+  // minimisation iterations: a cap of 30 stops it there, counted and
+  // reported as the cap; the default cap lets it balance.
+  const OedometerResult capped = runOedometer(
+      tinySpecimen({"test.max_events=1", "numerics.quasi_static_max_iterations=30"}), 1);
+  ASSERT_FALSE(capped.creep.empty());
+  EXPECT_EQ(capped.creep.front().relax_stop, "cap");
+  EXPECT_GT(capped.warnings_step_cap, 0);
+  const OedometerResult balanced = runOedometer(tinySpecimen({"test.max_events=1"}), 1);
+  ASSERT_FALSE(balanced.creep.empty());
+  EXPECT_EQ(balanced.creep.front().relax_stop, "balanced");
+}
+
 TEST(Specimen, BallisticPlacementIsARestingPackingOfTheDrawnParticles) {
   // The default small specimen (about 110 clusters): bounding circles that do
   // not overlap, inside the box, the solid area the grading drew, a column

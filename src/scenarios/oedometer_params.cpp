@@ -268,6 +268,12 @@ std::vector<ParamSpec> oedometerParams() {
                    "between the contact points move with the bodies (1: collide every "
                    "iteration, as the reference does)",
                    d.relax.quasi_static_collide_every, 1, 1000),
+      integerParam("numerics.quasi_static_max_iterations",
+                   "quasi_static profile: iteration cap of one minimisation (a relaxation that "
+                   "reaches it is counted in summary.json equilibria_at_step_cap and warned); "
+                   "the reference has 5 times it. The 400 mm specimen's loading reached 20000 "
+                   "(docs/numerics.md \"Cost against size\")",
+                   d.relax.quasi_static_max_iterations, 1, 1000000000),
       numberParam("numerics.quasi_static_carry_travel_m", "m",
                   "quasi_static profile, fire: a collision pass once any body may have moved "
                   "this far since the last one (Box2D's manifolds reach 20 um beyond the "
@@ -462,6 +468,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   relax.quasi_static_local = p.flag("numerics.quasi_static_local");
   relax.quasi_static_collide_every = int(p.integer("numerics.quasi_static_collide_every"));
   relax.quasi_static_carry_travel_m = p.number("numerics.quasi_static_carry_travel_m");
+  relax.quasi_static_max_iterations = p.integer("numerics.quasi_static_max_iterations");
   relax.quasi_static_solver = p.text("numerics.quasi_static_solver") == "newton"
                                   ? QuasiStaticSolver::newton
                                   : QuasiStaticSolver::fire;
