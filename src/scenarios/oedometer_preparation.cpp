@@ -43,7 +43,8 @@ void OedometerTest::build() {
   }
   result_.solid_area_m2 = solid;
   if (def_.copy_scale == 0.0 && def_.specimen_in.empty() && def_.placement == Placement::ballistic)
-    platen_head_start_m_ = std::max(0.0, solid / (def_.width_m * 0.25) - region_height_m);
+    platen_head_start_m_ =
+        std::max(0.0, solid / (def_.width_m * kLooseSolidFraction) - region_height_m);
   min_cell_radius_m_ = cellRadiusForDiameter_m(d_min);
 
   // Numerical step from the stiffest demand: the smallest particle under the

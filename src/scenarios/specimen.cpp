@@ -268,31 +268,14 @@ std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
   CircleGrid grid(W, 2.0 * max_radius);
   std::vector<PlacedParticle> particles;
 
-  if (def.placement == Placement::ballistic) {
-    // Random order (largest first would sort the column by size), then
-    // each particle's cracks, angle and x in that order.
+  // Ballistic: in random order (largest first would sort the column by
+  // size), each circle dropped at a random x and rolled down. Random
+  // sequential: largest first, anywhere free in a tall loose region.
+  // Either way each particle's cracks, angle and place are drawn in that order.
+  const bool ballistic = def.placement == Placement::ballistic;
+  if (ballistic)
     for (std::size_t i = drawn.size(); i > 1; --i) std::swap(drawn[i - 1], drawn[rng.below(i)]);
-    double top = 0.0;
-    for (const GradedParticle &graded : drawn) {
-      Particle particle = makeParticle(makeCluster(graded.shape, graded.diameter_m, def.cell_shape),
-                                       def.crack, rng.get());
-      Vec2 centroid;
-      const double radius = boundingRadius_m(particle.geometry, centroid);
-      const double angle = 2.0 * std::numbers::pi * rng.uniform();
-      const double x = radius + std::max(0.0, W - 2 * radius) * rng.uniform();
-      const Vec2 centre = grid.deposit(x, radius);
-      grid.add(centre, radius);
-      top = std::max(top, centre.y() + radius);
-      Pose pose{Vec2::Zero(), angle};
-      pose.position_m = centre - pose.rotateToWorld(centroid);
-      particles.push_back({std::move(particle), pose});
-    }
-    region_height_m = top;
-    return particles;
-  }
-
-  // Random sequential placement of bounding circles in a tall, loose region.
-  double region_height = solid / (W * 0.25);
+  double region_height = solid / (W * kLooseSolidFraction), top = 0.0;
   for (const GradedParticle &graded : drawn) {
     Particle particle = makeParticle(makeCluster(graded.shape, graded.diameter_m, def.cell_shape),
                                      def.crack, rng.get());
@@ -300,11 +283,16 @@ std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
     const double radius = boundingRadius_m(particle.geometry, centroid);
     const double angle = 2.0 * std::numbers::pi * rng.uniform();
     Vec2 centre;
-    for (int attempt = 0;; ++attempt) {
-      if (attempt > 0 && attempt % 400 == 0) region_height *= 1.1;
-      centre = Vec2(radius + (W - 2 * radius) * rng.uniform(),
-                    radius + (region_height - 2 * radius) * rng.uniform());
-      if (!grid.overlaps(centre, radius)) break;
+    if (ballistic) {
+      centre = grid.deposit(radius + std::max(0.0, W - 2 * radius) * rng.uniform(), radius);
+      top = std::max(top, centre.y() + radius);
+    } else {
+      for (int attempt = 0;; ++attempt) {
+        if (attempt > 0 && attempt % 400 == 0) region_height *= 1.1;
+        centre = Vec2(radius + (W - 2 * radius) * rng.uniform(),
+                      radius + (region_height - 2 * radius) * rng.uniform());
+        if (!grid.overlaps(centre, radius)) break;
+      }
     }
     grid.add(centre, radius);
     // Pose: the cell centroid goes to the chosen centre.
@@ -312,7 +300,7 @@ std::vector<PlacedParticle> drawSpecimen(const OedometerDef &def, Rng &rng,
     pose.position_m = centre - pose.rotateToWorld(centroid);
     particles.push_back({std::move(particle), pose});
   }
-  region_height_m = region_height;
+  region_height_m = ballistic ? top : region_height;
   return particles;
 }
 

@@ -38,6 +38,11 @@ constexpr double kMinGrainsAcross = 3.0;
 void checkSpecimenPlausible(const OedometerDef &def, const std::string &grading_file,
                             std::int64_t max_cells);
 
+/// Solid fraction of the random sequential placement's region (its height is
+/// the solid area over W times this); the ballistic deposition starts with
+/// the motion a fall from that height would end with.
+constexpr double kLooseSolidFraction = 0.25;
+
 /// Draws particles that fill (1 - n) W H by def.grading and def.shapes, each
 /// with its virtual cracks, and places them without overlap of their bounding
 /// circles in 0 <= x <= W, y >= 0 (m) by def.placement: Placement::ballistic
