@@ -19,7 +19,7 @@ struct BoxScene {
   std::unique_ptr<World> world;
   int platen = -1;
 
-  BoxScene() {
+  explicit BoxScene(double diameter_m = kDiameter_m) {
     WorldDef def;
     def.gravity_m_per_s2 = Vec2(0.0, -9.81);
     def.time_step_s = 2e-5;
@@ -27,7 +27,7 @@ struct BoxScene {
     world = std::make_unique<World>(def);
     for (int i = 0; i < 3; ++i) {
       Particle particle;
-      particle.geometry = makeCluster("c", kDiameter_m);
+      particle.geometry = makeCluster("c", diameter_m);
       particle.bond_intact.assign(particle.geometry.bonds.size(), 1);
       particle.crack_half_length_m.assign(particle.geometry.bonds.size(), 1e-4 * (i + 1));
       world->addParticle(particle, Pose{Vec2(0.011 + 0.019 * (i % 2), 0.011 + 0.017 * i), 0.3 * i});
@@ -105,6 +105,26 @@ TEST(WorldState, WorldsRestoredFromOneStateStepIdentically) {
   scene.world->restore(stateOf(bytes));
   scene.steps(500);
   EXPECT_EQ(bytesOf(scene.world->state()), bytesOf(a.state()));
+}
+
+TEST(WorldState, MadeAgainInPlaceFromAnotherWorldItIsThatWorld) {
+  // A world keeps the Box2D shapes and masses it built for its cells (made
+  // again at every event boundary); another specimen's state must not reuse them.
+  BoxScene small(0.015), large;
+  small.steps(200);
+  large.steps(200);
+  const WorldState other = large.world->state();
+  small.world->restore(other);
+  World fresh(other.def);
+  fresh.restore(other);
+  for (int id : fresh.aliveFragments()) {
+    EXPECT_EQ(small.world->fragmentMass_kg(id), fresh.fragmentMass_kg(id)) << id;
+    EXPECT_EQ(small.world->fragmentCentre_m(id), fresh.fragmentCentre_m(id)) << id;
+  }
+  EXPECT_NE(small.world->fragmentMass_kg(0), BoxScene(0.015).world->fragmentMass_kg(0));
+  small.world->step();
+  fresh.step();
+  EXPECT_EQ(bytesOf(small.world->state()), bytesOf(fresh.state()));
 }
 
 TEST(WorldState, RestoredWorldKeepsItsWarmStart) {

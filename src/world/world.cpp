@@ -132,6 +132,16 @@ private:
   std::vector<ContactPoint> &out_;
 };
 
+struct World::CellBox2d {
+  b2CircleShape circle;
+  b2PolygonShape polygon;
+  bool built = false, is_polygon = false;
+  b2MassData mass{};
+  const b2Shape *shape() const {
+    return is_polygon ? static_cast<const b2Shape *>(&polygon) : &circle;
+  }
+};
+
 World::World(const WorldDef &def) : def_(def) {
   createBox2dWorld();
 }
@@ -187,9 +197,7 @@ b2Body *World::createFragmentBody(int fragment_id, const b2Vec2 &position, float
   for (int cell : fragment.cells) {
     if (neighbours_in_fragment[cell] >= kLatticeNeighbours) continue;
     fixture_def.userData.pointer = uintptr_t(cell + 1);
-    b2CircleShape circle;
-    b2PolygonShape polygon;
-    fixture_def.shape = cellShape(geometry, cell, circle, polygon);
+    fixture_def.shape = cellBox2d(fragment.particle, cell).shape();
     body->CreateFixture(&fixture_def);
   }
   applyFragmentMass(fragment_id, body);
@@ -211,18 +219,28 @@ const b2Shape *World::cellShape(const ClusterGeometry &geometry, int cell, b2Cir
   return &polygon;
 }
 
-void World::applyFragmentMass(int fragment_id, b2Body *body) const {
+const World::CellBox2d &World::cellBox2d(int particle, int cell) {
+  if (cell_box2d_.size() <= std::size_t(particle)) cell_box2d_.resize(particles_.size());
+  std::vector<CellBox2d> &cells = cell_box2d_[particle];
+  const ClusterGeometry &geometry = particles_[particle].geometry;
+  if (cells.empty()) cells.resize(std::size_t(geometry.cellCount()));
+  CellBox2d &made = cells[cell];
+  if (!made.built) {
+    const b2Shape *shape = cellShape(geometry, cell, made.circle, made.polygon);
+    made.built = true;
+    made.is_polygon = shape == &made.polygon;
+    shape->ComputeMass(&made.mass, float(def_.scale.toBox2dDensity(def_.density_kg_per_m3)));
+  }
+  return made;
+}
+
+void World::applyFragmentMass(int fragment_id, b2Body *body) {
   // Summed as b2Body::ResetMassData sums its fixture list (newest first), so
   // the mass is what a fixture on every cell would give, to the last bit.
   const Fragment &fragment = fragments_[fragment_id];
-  const ClusterGeometry &geometry = particles_[fragment.particle].geometry;
-  const float density = float(def_.scale.toBox2dDensity(def_.density_kg_per_m3));
   b2MassData total{0.0f, b2Vec2(0.0f, 0.0f), 0.0f};
   for (auto cell = fragment.cells.rbegin(); cell != fragment.cells.rend(); ++cell) {
-    b2CircleShape circle;
-    b2PolygonShape polygon;
-    b2MassData cell_mass;
-    cellShape(geometry, *cell, circle, polygon)->ComputeMass(&cell_mass, density);
+    const b2MassData &cell_mass = cellBox2d(fragment.particle, *cell).mass;
     total.mass += cell_mass.mass;
     total.center += cell_mass.mass * cell_mass.center;
     total.I += cell_mass.I;
@@ -802,6 +820,18 @@ WorldState World::state() const {
 
 void World::restore(const WorldState &state) {
   soft_points_.clear();
+  // The built cells stay valid for the same particles at the same scale and density.
+  auto sameCells = [](const ClusterGeometry &a, const ClusterGeometry &b) {
+    return a.cell_shape == b.cell_shape && a.cell_radius_m == b.cell_radius_m &&
+           a.cell_centres_m == b.cell_centres_m;
+  };
+  bool cells_kept = state.particles.size() == particles_.size() &&
+                    state.def.density_kg_per_m3 == def_.density_kg_per_m3 &&
+                    state.def.scale.box2d_units_per_metre == def_.scale.box2d_units_per_metre &&
+                    state.def.scale.box2d_mass_per_kg == def_.scale.box2d_mass_per_kg;
+  for (std::size_t i = 0; cells_kept && i < particles_.size(); ++i)
+    cells_kept = sameCells(particles_[i].geometry, state.particles[i].geometry);
+  if (!cells_kept) cell_box2d_.clear();
   def_ = state.def;
   particles_ = state.particles;
   fragments_ = state.fragments;

@@ -290,8 +290,12 @@ private:
   /// The Box2D shape of one cell, built in the caller's storage.
   const b2Shape *cellShape(const ClusterGeometry &geometry, int cell, b2CircleShape &circle,
                            b2PolygonShape &polygon) const;
+  /// A cell's Box2D shape and mass (world.cpp), built once per particle cell:
+  /// its cells never change, and the world is made again at every event boundary.
+  struct CellBox2d;
+  const CellBox2d &cellBox2d(int particle, int cell);
   /// Mass, centre and inertia of every cell of the fragment (not only those with fixtures).
-  void applyFragmentMass(int fragment, b2Body *body) const;
+  void applyFragmentMass(int fragment, b2Body *body);
   void collideNow();
   /// softContactLoads over the region of `moving` (see there).
   void localSoftContacts(const MovingBodies &moving,
@@ -307,6 +311,7 @@ private:
   std::unique_ptr<b2World> world_;
   std::unique_ptr<ContactRecorder> recorder_;
   std::vector<Particle> particles_;
+  std::vector<std::vector<CellBox2d>> cell_box2d_; ///< by particle and cell; empty: not built
   std::vector<Fragment> fragments_;
   std::vector<b2Body *> boundaries_;
   std::vector<BoundaryState> boundary_defs_; ///< as made (motion and forces not kept up to date)
