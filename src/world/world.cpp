@@ -575,12 +575,12 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
     }
     return Vec2(0.0, moved->boundary_y_m[ref.boundary]);
   };
-  auto add = [&](const BodyRef &ref, const Vec2 &force, const Vec2 &p) {
+  auto add = [&](const BodyRef &ref, const Vec2 &force, double magnitude_N, const Vec2 &p) {
     if (ref.fragment >= 0) {
       const Vec2 arm = p - centre_m[ref.fragment];
       loads.fragment_N[ref.fragment] += force;
       loads.fragment_Nm[ref.fragment] += arm.x() * force.y() - arm.y() * force.x();
-      loads.fragment_carried_N[ref.fragment] += force.norm();
+      loads.fragment_carried_N[ref.fragment] += magnitude_N;
       ++loads.fragment_points[ref.fragment];
     } else {
       loads.boundary_y_N[ref.boundary] += force.y();
@@ -588,15 +588,13 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
     }
   };
   // The springs at a point: normal on the overlap, tangential stretched by
-  // the relative motion and capped by friction; stored as Box2D impulses.
-  auto load = [&](ContactPoint &point, b2ManifoldPoint &mp) {
+  // the relative motion (of b against a at the point, since the last pass)
+  // and capped by friction; stored as Box2D impulses.
+  auto load = [&](ContactPoint &point, b2ManifoldPoint &mp, const Vec2 &relative_motion_m) {
     const Vec2 tangent(point.normal.y(), -point.normal.x());
     const double normal_N = law.normal_N_per_m * std::max(0.0, -point.separation_m);
     double tangent_N = point.tangent_force_N;
-    if (moved)
-      tangent_N -= law.shear_N_per_m *
-                   (displacement(point.b, point.point_m) - displacement(point.a, point.point_m))
-                       .dot(tangent);
+    if (moved) tangent_N -= law.shear_N_per_m * relative_motion_m.dot(tangent);
     const double cap = point.friction * normal_N;
     tangent_N = std::clamp(tangent_N, -cap, cap);
     point.normal_force_N = normal_N;
@@ -604,8 +602,9 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
     mp.normalImpulse = float(s.toBox2dForce(normal_N) * dt);
     mp.tangentImpulse = float(s.toBox2dForce(tangent_N) * dt);
     const Vec2 on_b = normal_N * point.normal + tangent_N * tangent;
-    add(point.b, on_b, point.point_m);
-    add(point.a, -on_b, point.point_m);
+    const double magnitude_N = on_b.norm();
+    add(point.b, on_b, magnitude_N, point.point_m);
+    add(point.a, -on_b, magnitude_N, point.point_m);
   };
   if (geometry == ContactGeometry::carry && moved && soft_points_.size() == contacts_.size()) {
     for (std::size_t k = 0; k < contacts_.size(); ++k) {
@@ -614,8 +613,9 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
       knowCentre(point.b);
       const Vec2 from_a = displacement(point.a, point.point_m),
                  from_b = displacement(point.b, point.point_m);
-      point.separation_m += (from_b - from_a).dot(point.normal);
-      load(point, *soft_points_[k]);
+      const Vec2 relative_m = from_b - from_a;
+      point.separation_m += relative_m.dot(point.normal);
+      load(point, *soft_points_[k], relative_m);
       point.point_m += 0.5 * (from_a + from_b);
     }
     return;
@@ -638,7 +638,9 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
       point.separation_m =
           s.toMetres(box2d_reading::trueSeparation(contact, 0.0f) + precise.separations[i]);
       point.tangent_force_N = s.toNewtons(mp.tangentImpulse / dt);
-      load(point, mp);
+      load(point, mp,
+           moved ? Vec2(displacement(b, point.point_m) - displacement(a, point.point_m))
+                 : Vec2::Zero());
       contacts_.push_back(point);
       soft_points_.push_back(&mp);
     }
