@@ -109,7 +109,9 @@ TEST(WorldState, WorldsRestoredFromOneStateStepIdentically) {
 
 TEST(WorldState, MadeAgainInPlaceFromAnotherWorldItIsThatWorld) {
   // A world keeps the Box2D shapes and masses it built for its cells (made
-  // again at every event boundary); another specimen's state must not reuse them.
+  // again at every event boundary); another specimen's state must not reuse
+  // them. fragmentMass_kg comes from the geometry (the scenes differ); the
+  // mass centres and the next step come from the Box2D bodies.
   BoxScene small(0.015), large;
   small.steps(200);
   large.steps(200);
