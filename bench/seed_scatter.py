@@ -25,7 +25,7 @@ RUN_COLUMNS = ["specimen", "seed", "width_m", "placement", "clusters", "cells",
                "share_of_iterations_over_2500", "ms_per_relaxation", "ms_per_iteration",
                "relaxation_ms_per_failure",
                "instantaneous_strain", "creep_strain", "lambda_t", "lambda_t_fitted_window",
-               "clusters_broken"]
+               "clusters_broken", "creep_share_of_largest_five_steps"]
 # The figures whose scatter over seeds is summarised.
 SCATTER = ["lambda_t", "lambda_t_fitted_window", "creep_strain", "instantaneous_strain",
            "failures", "wall_s", "preparation_s", "ms_per_relaxation", "ms_per_iteration",
@@ -78,7 +78,19 @@ def run_row(label, run):
         "lambda_t": f"{summary['lambda_t']:.4g}",
         "lambda_t_fitted_window": f"{summary['lambda_t_fitted_window']:.4g}",
         "clusters_broken": summary["clusters_broken"],
+        "creep_share_of_largest_five_steps": f"{largest_steps_share(creep, 5):.2f}",
     }
+
+
+def largest_steps_share(creep, count):
+    """Share of the creep strain (after the t = 0 cascade) that the largest
+    `count` strain increments between equilibria carry: near 1 where a few
+    rearrangements make the creep, small where many failures average."""
+    strain = [float(r["axial_strain"]) for r in creep]
+    steps = sorted((strain[i + 1] - strain[i] for i in range(len(creep) - 1)
+                    if float(creep[i + 1]["time_s"]) > 0), reverse=True)
+    total = sum(steps)
+    return sum(steps[:count]) / total if total > 0 else float("nan")
 
 
 def scatter_rows(rows):
