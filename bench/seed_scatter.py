@@ -6,7 +6,7 @@ a figure of every run's creep curve. A LABEL=DIR argument names a folder of
 finished run directories (each with manifest.json, summary.json, creep.csv).
 
     python3 bench/seed_scatter.py OUT.csv 200mm=runs/e200 400mm=runs/e400 --note "..."
-    python3 bench/seed_scatter.py --figure OUT.csv FIGURE.png 200mm=runs/e200 400mm=runs/e400
+    python3 bench/seed_scatter.py --figure FIGURE.png 200mm=runs/e200 400mm=runs/e400
         # matplotlib: /usr/bin/python3
 """
 import argparse
@@ -154,15 +154,15 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--figure", action="store_true", help="draw FIGURE.png from the runs")
-    parser.add_argument("paths", nargs="+", help="OUT.csv [FIGURE.png] LABEL=DIR ...")
+    parser.add_argument("paths", nargs="+", help="OUT.csv (or FIGURE.png) LABEL=DIR ...")
     parser.add_argument("--note", default="", help="what else ran on the machine")
     args = parser.parse_args()
     files = [p for p in args.paths if "=" not in p]
     groups = [tuple(p.split("=", 1)) for p in args.paths if "=" in p]
-    if not groups:
-        parser.error("no LABEL=DIR given")
+    if not groups or len(files) != 1:
+        parser.error("one output file and at least one LABEL=DIR")
     if args.figure:
-        figure(files[-1], groups)
+        figure(files[0], groups)
     else:
         write(files[0], groups, args.note)
 
