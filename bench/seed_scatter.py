@@ -135,13 +135,16 @@ def figure(png, groups):
     from report_tools import save_figure
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for colour, (label, folder) in zip(["tab:blue", "tab:red", "tab:green"], groups):
-        for k, run in enumerate(runs_in(folder)):
-            summary = json.loads((run / "summary.json").read_text())
+        runs = runs_in(folder)
+        summaries = [json.loads((run / "summary.json").read_text()) for run in runs]
+        clusters = statistics.mean(s["particles"] for s in summaries)
+        for k, (run, summary) in enumerate(zip(runs, summaries)):
             creep = [r for r in rows_of(run / "creep.csv") if float(r["time_s"]) > 0]
             t = [float(r["time_s"]) for r in creep]
             e = [float(r["axial_strain"]) - summary["instantaneous_strain"] for r in creep]
             ax.step(t, e, where="post", color=colour, alpha=0.8,
-                    label=f"{label} ({summary['particles']} clusters)" if k == 0 else None)
+                    label=f"{label}, {len(runs)} seeds (about {clusters:.0f} clusters)"
+                    if k == 0 else None)
     ax.set_xscale("log")
     ax.set_xlabel("creep time t (s)")
     ax.set_ylabel("creep strain (axial strain less the instantaneous)")
