@@ -443,11 +443,14 @@ TEST(Oedometer, OverlapLimitIsTheKeys) {
 TEST(Oedometer, IterationCapIsTheKeys) {
   // The tiny specimen's loading from 20 kPa to 1.14 MPa takes thousands of
   // minimisation iterations: a cap of 30 stops it there, counted and
-  // reported as the cap; the default cap lets it balance.
+  // reported as the cap; the default cap lets it balance. The loading row
+  // counts the loading's iterations alone, not the preparation's steps.
   const OedometerResult capped = runOedometer(
       tinySpecimen({"test.max_events=1", "numerics.quasi_static_max_iterations=30"}), 1);
   ASSERT_FALSE(capped.creep.empty());
   EXPECT_EQ(capped.creep.front().relax_stop, "cap");
+  EXPECT_EQ(capped.creep.front().steps, 30);
+  EXPECT_GT(capped.preparation_steps, 0);
   EXPECT_GT(capped.warnings_step_cap, 0);
   const OedometerResult balanced = runOedometer(tinySpecimen({"test.max_events=1"}), 1);
   ASSERT_FALSE(balanced.creep.empty());

@@ -56,9 +56,9 @@ long OedometerTest::prepareOnly(const std::string &vtk_dir) {
 
 OedometerResult OedometerTest::run(const std::string &vtk_dir, const OedometerHooks &hooks) {
   hooks_ = hooks;
-  long steps = prepareOnly(vtk_dir);
+  prepareOnly(vtk_dir); // its steps are the result's preparation_steps, not the loading's
   enterStage("loading");
-  steps += loadTo(def_.stress_Pa);
+  const long steps = loadTo(def_.stress_Pa);
   time_s_ = 0.0;
   cracks_ = evaluate();
   record("loading", steps, cracks_, time_s_);
