@@ -561,9 +561,10 @@ TEST(QuasiStatic, NewtonSlidesAtTheFrictionLimit) {
   }
 }
 
-// After a split, Newton, FIRE with the affine step, and FIRE with ten times
-// the default travel between collision passes (10 um: two bodies closing
-// by 20 um, the reach of Box2D's manifolds, are still seen) reach plain
+// After a split, Newton, FIRE with the affine step, FIRE keeping the points
+// Box2D's manifolds drop, and FIRE with ten times the default travel
+// between collision passes (10 um: two bodies closing by 20 um, the reach
+// of Box2D's manifolds, are still seen) reach plain
 // FIRE's state from the same start: the platen's settlement within 1e-3 of
 // it and every piece within 1e-8 m (each balances to 1e-6 of the loads).
 // Friction 10 everywhere, so that no contact slides: where one slides the
@@ -578,12 +579,15 @@ TEST(QuasiStatic, NewtonAffineAndLongCarryReachFiresStateAfterASplit) {
     QuasiStaticSolver solver;
     bool affine;
     double carry_travel_m;
+    long keep_dropped_after = 1000000000;
   };
-  const Variant variants[] = {{"fire", QuasiStaticSolver::fire, false, 1e-6},
-                              {"fire, affine", QuasiStaticSolver::fire, true, 1e-6},
-                              {"newton", QuasiStaticSolver::newton, false, 1e-6},
-                              {"fire, carry 10 um", QuasiStaticSolver::fire, false, 1e-5}};
-  constexpr int kVariants = 4;
+  const Variant variants[] = {
+      {"fire", QuasiStaticSolver::fire, false, 1e-6},
+      {"fire, affine", QuasiStaticSolver::fire, true, 1e-6},
+      {"newton", QuasiStaticSolver::newton, false, 1e-6},
+      {"fire, carry 10 um", QuasiStaticSolver::fire, false, 1e-5},
+      {"fire, dropped points kept", QuasiStaticSolver::fire, false, 1e-6, 0}};
+  constexpr int kVariants = 5;
   double settlement_m[kVariants] = {};
   std::vector<Vec2> pieces[kVariants];
   for (int k = 0; k < kVariants; ++k) {
@@ -601,6 +605,7 @@ TEST(QuasiStatic, NewtonAffineAndLongCarryReachFiresStateAfterASplit) {
     def.quasi_static_solver = variants[k].solver;
     def.quasi_static_affine = variants[k].affine;
     def.quasi_static_carry_travel_m = variants[k].carry_travel_m;
+    def.quasi_static_keep_dropped_after = variants[k].keep_dropped_after;
     Relaxer relaxer(world, def, scene.target());
     const RelaxReport report = relaxer.relaxAfterChange();
     ASSERT_TRUE(report.converged);

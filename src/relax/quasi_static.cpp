@@ -31,6 +31,13 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
                                    const QuasiStaticPlaten &platen) {
   if (def.solver == QuasiStaticSolver::newton) return relaxNewton(world, def, platen);
   QuasiStaticReport report;
+  // Kept points belong to this minimisation alone, whichever way it ends.
+  struct KeepDropped {
+    World &world;
+    ~KeepDropped() { world.keepDroppedPoints(false); }
+  } keep_dropped{world};
+  const double keep_reach_m = 2.0 * def.carry_travel_m;
+  world.keepDroppedPoints(def.keep_dropped_after == 0, keep_reach_m);
   detail::SoftBodies bodies(world, def, platen);
   const std::vector<int> &alive = bodies.alive;
   const std::size_t fragment_count = bodies.fragment_count;
@@ -152,6 +159,7 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
       if (report.iterations >= def.max_iterations) break;
     }
 
+    if (report.iterations == def.keep_dropped_after) world.keepDroppedPoints(true, keep_reach_m);
     if (affine && report.iterations % def.check_every == 0) affineStep();
 
     // FIRE: keep going downhill while the power is positive, else stop and restart slower.

@@ -220,6 +220,7 @@ QuasiStaticReport Relaxer::quasiStatic(RelaxReport &report, bool local) {
   def.max_iterations = def_.quasi_static_max_iterations;
   def.local = local;
   def.collide_every = def_.quasi_static_collide_every;
+  def.keep_dropped_after = def_.quasi_static_keep_dropped_after;
   def.solver = def_.quasi_static_solver;
   def.affine = def_.quasi_static_affine;
   def.carry_travel_m = def_.quasi_static_carry_travel_m * def_.length_scale;

@@ -123,6 +123,8 @@ struct RelaxDef {
   bool quasi_static_local = false;
   /// Quasi-static profile: iterations per collision pass (QuasiStaticDef::collide_every).
   int quasi_static_collide_every = 10;
+  /// Quasi-static profile, FIRE: QuasiStaticDef::keep_dropped_after.
+  long quasi_static_keep_dropped_after = 1000;
   /// Quasi-static profile: travel between collision passes, m (QuasiStaticDef::carry_travel_m).
   double quasi_static_carry_travel_m = 4e-6;
   /// Quasi-static profile: the minimiser (QuasiStaticDef::solver); the reference's is FIRE.

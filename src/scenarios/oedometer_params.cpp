@@ -268,6 +268,12 @@ std::vector<ParamSpec> oedometerParams() {
                    "between the contact points move with the bodies (1: collide every "
                    "iteration, as the reference does)",
                    d.relax.quasi_static_collide_every, 1, 1000),
+      integerParam("numerics.quasi_static_keep_dropped_after",
+                   "quasi_static profile, fire: iterations of one minimisation after which a "
+                   "contact point that Box2D's manifold drops while it still overlaps is kept, "
+                   "carried with its bodies, until it opens or Box2D gives it back (0: from the "
+                   "start; docs/numerics.md \"The long relaxations\")",
+                   d.relax.quasi_static_keep_dropped_after, 0, 1000000000),
       integerParam("numerics.quasi_static_max_iterations",
                    "quasi_static profile: iteration cap of one minimisation (a relaxation that "
                    "reaches it is counted in summary.json equilibria_at_step_cap and warned); "
@@ -467,6 +473,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   relax.quasi_static_tolerance = p.number("numerics.quasi_static_tolerance");
   relax.quasi_static_local = p.flag("numerics.quasi_static_local");
   relax.quasi_static_collide_every = int(p.integer("numerics.quasi_static_collide_every"));
+  relax.quasi_static_keep_dropped_after = p.integer("numerics.quasi_static_keep_dropped_after");
   relax.quasi_static_carry_travel_m = p.number("numerics.quasi_static_carry_travel_m");
   relax.quasi_static_max_iterations = p.integer("numerics.quasi_static_max_iterations");
   relax.quasi_static_solver = p.text("numerics.quasi_static_solver") == "newton"

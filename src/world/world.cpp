@@ -643,17 +643,93 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
                  : Vec2::Zero());
       contacts_.push_back(point);
       soft_points_.push_back(&mp);
+      if (keep_dropped_)
+        point_keys_.push_back({fixtureId(fixture_a), fixtureId(fixture_b), mp.id.key,
+                               int(manifold->type), manifold->localNormal.x,
+                               manifold->localNormal.y});
     }
   };
+  // The last pass's points, carried since, if dropped points are kept.
+  std::vector<ContactPoint> &last_points = last_points_;
+  std::vector<PointKey> &last_keys = last_keys_;
+  last_points.clear();
+  last_keys.clear();
+  if (keep_dropped_ && !moving && soft_points_.size() == contacts_.size() &&
+      point_keys_.size() == contacts_.size()) {
+    last_points.swap(contacts_);
+    last_keys.swap(point_keys_);
+  }
   contacts_.clear();
   soft_points_.clear();
-  if (!moving) {
-    collideNow();
-    for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext())
-      evaluate(contact);
+  point_keys_.clear();
+  if (moving) {
+    localSoftContacts(*moving, evaluate);
     return;
   }
-  localSoftContacts(*moving, evaluate);
+  collideNow();
+  for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext())
+    evaluate(contact);
+  if (last_points.empty()) return;
+  // The pass's contacts by fixture pair, sorted.
+  std::vector<PairPoints> &pairs = pair_points_;
+  pairs.clear();
+  for (std::size_t j = 0; j < contacts_.size(); ++j) {
+    const PointKey &key = point_keys_[j];
+    if (!pairs.empty() && pairs.back().fixture_a == key.fixture_a &&
+        pairs.back().fixture_b == key.fixture_b)
+      pairs.back().end = j + 1;
+    else
+      pairs.push_back({key.fixture_a, key.fixture_b, j, j + 1});
+  }
+  std::sort(pairs.begin(), pairs.end());
+  kept_impulses_.assign(last_points.size(), b2ManifoldPoint{}); // soft_points_ point into it
+  for (std::size_t k = 0; k < last_points.size(); ++k) {
+    // Kept only where the pair still touches on the same reference face
+    // (clipping dropped the point), the point still overlaps, and no point
+    // of the pair took its place.
+    const PointKey &key = last_keys[k];
+    const auto pair = std::lower_bound(pairs.begin(), pairs.end(),
+                                       PairPoints{key.fixture_a, key.fixture_b, 0, 0});
+    if (pair == pairs.end() || pair->fixture_a != key.fixture_a || pair->fixture_b != key.fixture_b)
+      continue;
+    const PointKey &now = point_keys_[pair->first];
+    if (now.reference_type != key.reference_type || now.reference_x != key.reference_x ||
+        now.reference_y != key.reference_y)
+      continue;
+    bool given_back = false;
+    for (std::size_t j = pair->first; j < pair->end && !given_back; ++j)
+      given_back = point_keys_[j].feature == key.feature;
+    if (given_back) continue;
+    ContactPoint point = last_points[k];
+    knowCentre(point.a);
+    knowCentre(point.b);
+    const Vec2 from_a = moved ? displacement(point.a, point.point_m) : Vec2::Zero(),
+               from_b = moved ? displacement(point.b, point.point_m) : Vec2::Zero();
+    const Vec2 relative_m = from_b - from_a;
+    point.separation_m += relative_m.dot(point.normal);
+    if (point.separation_m >= 0.0) continue; // opened: a point that Box2D may drop
+    point.point_m += 0.5 * (from_a + from_b);
+    for (std::size_t j = pair->first; j < pair->end && !given_back; ++j)
+      given_back = (contacts_[j].point_m - point.point_m).norm() < keep_reach_m_;
+    if (given_back) continue;
+    load(point, kept_impulses_[k], relative_m);
+    contacts_.push_back(point);
+    soft_points_.push_back(&kept_impulses_[k]);
+    point_keys_.push_back(key);
+  }
+}
+
+void World::keepDroppedPoints(bool on, double reach_m) {
+  keep_reach_m_ = reach_m;
+  if (on == keep_dropped_) return;
+  keep_dropped_ = on;
+  // Points are keyed from the next pass on; kept points live in
+  // kept_impulses_, so without it the carried pass is gone.
+  point_keys_.clear();
+  if (!on) {
+    soft_points_.clear();
+    kept_impulses_.clear();
+  }
 }
 
 void World::localSoftContacts(const MovingBodies &moving,

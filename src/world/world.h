@@ -226,9 +226,22 @@ public:
   /// every other body's are 0, and contacts() holds only those contacts. The
   /// cost then goes with the moving region, not the specimen; bodies not
   /// moving must not have moved since the last full pass.
+  ///
+  /// With keepDroppedPoints on, a collision pass over every contact also
+  /// keeps the last pass's points that Box2D's manifolds dropped while they
+  /// still overlap (see there).
   void softContactLoads(const SoftContactLaw &law, const BodyIncrements *moved, BodyLoads &loads,
                         const MovingBodies *moving = nullptr,
                         ContactGeometry geometry = ContactGeometry::collide);
+  /// Box2D's clipping can drop a manifold point that still overlaps by
+  /// micrometres and restore it a pass later, the bodies hardly moved: the
+  /// contact force jumps, no balance exists there and the minimisation
+  /// cycles (docs/numerics.md "The long relaxations"). While on, such a
+  /// point is kept, carried with its bodies as between passes, until it
+  /// opens, Box2D gives back its feature, or one of the pair's points lies
+  /// within `reach_m` of it. Points are keyed from the next collision pass
+  /// on; switching off forgets every kept point.
+  void keepDroppedPoints(bool on, double reach_m = 0.0);
   /// Largest distance from the centre of mass to the fragment's surface, m:
   /// the lever arm of its contact forces.
   double fragmentBoundingRadius_m(int fragment) const;
@@ -323,6 +336,31 @@ private:
   /// soft-contact pass's and nothing has touched Box2D's contacts since
   /// (ContactGeometry::carry); else empty.
   std::vector<b2ManifoldPoint *> soft_points_;
+  /// Fixture ids and feature of each of soft_points_ (a kept point's own).
+  struct PointKey {
+    std::int64_t fixture_a = 0, fixture_b = 0;
+    std::uint32_t feature = 0;
+    /// The manifold's reference face: its type and normal (reference frame).
+    int reference_type = 0;
+    float reference_x = 0.0f, reference_y = 0.0f;
+  };
+  std::vector<PointKey> point_keys_;
+  bool keep_dropped_ = false;
+  double keep_reach_m_ = 0.0;
+  /// Where load() stores a kept point's forces (it has no Box2D manifold point).
+  std::vector<b2ManifoldPoint> kept_impulses_;
+  /// softContactLoads' buffers for keeping points (their capacity kept).
+  std::vector<ContactPoint> last_points_;
+  std::vector<PointKey> last_keys_;
+  /// A contact's points among the pass's (a contact's points are consecutive).
+  struct PairPoints {
+    std::int64_t fixture_a = 0, fixture_b = 0;
+    std::size_t first = 0, end = 0;
+    bool operator<(const PairPoints &other) const {
+      return std::tie(fixture_a, fixture_b) < std::tie(other.fixture_a, other.fixture_b);
+    }
+  };
+  std::vector<PairPoints> pair_points_;
   /// Warm-start impulses of contacts that hold() or restore() destroyed, by
   /// fixture ids (lower first) and feature.
   using ImpulseKey = std::tuple<std::int64_t, std::int64_t, std::uint32_t>;
