@@ -47,9 +47,9 @@ struct QuasiStaticDef {
   long max_iterations = 20000;
   /// FIRE: from this many iterations on, keep the points that Box2D's
   /// manifolds drop while they overlap (World::keepDroppedPoints; a point of
-  /// the pair within twice carry_travel_m counts as given back). The long
-  /// relaxations then end (docs/numerics.md "The long relaxations"); the
-  /// short ones, most of them, are not touched.
+  /// the pair within twice carry_travel_m counts as given back): the jams
+  /// such points make end (docs/numerics.md "The long relaxations"); the
+  /// short relaxations, most of them, are not touched.
   long keep_dropped_after = 1000;
   int check_every = 10; ///< iterations between balance checks
   /// Most iterations per Box2D collision (1: every one); in between the
