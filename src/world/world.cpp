@@ -606,16 +606,21 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
     add(point.b, on_b, magnitude_N, point.point_m);
     add(point.a, -on_b, magnitude_N, point.point_m);
   };
+  // A point carried by its bodies' increments since the last call: its
+  // separation follows them; returns how far each body moved at it.
+  auto carry = [&](ContactPoint &point) {
+    knowCentre(point.a); // for the arms
+    knowCentre(point.b);
+    const Vec2 from_a = moved ? displacement(point.a, point.point_m) : Vec2::Zero(),
+               from_b = moved ? displacement(point.b, point.point_m) : Vec2::Zero();
+    point.separation_m += (from_b - from_a).dot(point.normal);
+    return std::pair(from_a, from_b);
+  };
   if (geometry == ContactGeometry::carry && moved && soft_points_.size() == contacts_.size()) {
     for (std::size_t k = 0; k < contacts_.size(); ++k) {
       ContactPoint &point = contacts_[k];
-      knowCentre(point.a); // for the arms
-      knowCentre(point.b);
-      const Vec2 from_a = displacement(point.a, point.point_m),
-                 from_b = displacement(point.b, point.point_m);
-      const Vec2 relative_m = from_b - from_a;
-      point.separation_m += relative_m.dot(point.normal);
-      load(point, *soft_points_[k], relative_m);
+      const auto [from_a, from_b] = carry(point);
+      load(point, *soft_points_[k], from_b - from_a);
       point.point_m += 0.5 * (from_a + from_b);
     }
     return;
@@ -701,18 +706,13 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
       given_back = point_keys_[j].feature == key.feature;
     if (given_back) continue;
     ContactPoint point = last_points[k];
-    knowCentre(point.a);
-    knowCentre(point.b);
-    const Vec2 from_a = moved ? displacement(point.a, point.point_m) : Vec2::Zero(),
-               from_b = moved ? displacement(point.b, point.point_m) : Vec2::Zero();
-    const Vec2 relative_m = from_b - from_a;
-    point.separation_m += relative_m.dot(point.normal);
+    const auto [from_a, from_b] = carry(point);
     if (point.separation_m >= 0.0) continue; // opened: a point that Box2D may drop
     point.point_m += 0.5 * (from_a + from_b);
     for (std::size_t j = pair->first; j < pair->end && !given_back; ++j)
       given_back = (contacts_[j].point_m - point.point_m).norm() < keep_reach_m_;
     if (given_back) continue;
-    load(point, kept_impulses_[k], relative_m);
+    load(point, kept_impulses_[k], from_b - from_a);
     contacts_.push_back(point);
     soft_points_.push_back(&kept_impulses_[k]);
     point_keys_.push_back(key);
