@@ -561,11 +561,64 @@ TEST(QuasiStatic, NewtonSlidesAtTheFrictionLimit) {
   }
 }
 
+// A collision pass with a recollide travel recomputes the manifolds of the
+// bodies that travelled that far and reads the others' as they are. After a
+// split of the cluster under the platen (friction 10), at rest, one piece is
+// moved by 3 um and the other by 0.2 um, the travel 1 um: only the first's
+// contacts are recomputed, and its loads are those of a pass that recomputes
+// every manifold, to the last bit (its contacts, the other piece's
+// included, are recomputed in both); the second's are within 1e-4 of the
+// platen load (its floor and platen contacts are face contacts, carried
+// exactly by a rigid motion: what can differ is the float rounding of
+// Box2D's recomputed points, measured 0 to 8e-6 of the platen load).
+TEST(QuasiStatic, RecollideTravelRecomputesTheTravelledBodiesAndReadsTheOthers) {
+  BodyLoads loads[2];
+  long recomputed[2] = {};
+  int pieces[2] = {};
+  for (int k = 0; k < 2; ++k) {
+    SCOPED_TRACE(k == 0 ? "recollide travel 1 um" : "every manifold");
+    PlatenScene scene(10.0);
+    World &world = *scene.world;
+    splitFirstFragment(world, CrackLine{Vec2(0.0, 0.0005), Vec2(1.0, 0.0)});
+    const QuasiStaticPlaten platen{scene.platen, PlatenScene::kForce_N};
+    ASSERT_TRUE(
+        relaxQuasiStatic(world, softDef(scene, QuasiStaticSolver::fire, 1e-7), platen).converged);
+    const std::vector<int> alive = world.aliveFragments();
+    ASSERT_EQ(alive.size(), 2u);
+    std::copy(alive.begin(), alive.end(), pieces);
+    world.setRecollideTravel(k == 0 ? 1e-6 : 0.0);
+    world.softContactLoads(QuasiStaticDef{}.law, nullptr, loads[k]); // every manifold
+    BodyIncrements moved;
+    moved.fragment_m.assign(world.fragments().size(), Vec2::Zero());
+    moved.fragment_rad.assign(world.fragments().size(), 0.0);
+    moved.boundary_y_m.assign(std::size_t(world.boundaryCount()), 0.0);
+    moved.fragment_m[pieces[0]] = Vec2(3e-6, 0.0);
+    moved.fragment_m[pieces[1]] = Vec2(0.0, -2e-7);
+    for (int id : pieces) {
+      const Pose pose = world.fragmentPose(id);
+      world.placeFragment(id, world.fragmentCentre_m(id) + moved.fragment_m[id], pose.angle_rad);
+    }
+    const long before = world.manifoldsRecomputed();
+    world.softContactLoads(QuasiStaticDef{}.law, &moved, loads[k]);
+    recomputed[k] = world.manifoldsRecomputed() - before;
+    world.setRecollideTravel(0.0);
+  }
+  EXPECT_EQ(loads[0].fragment_N[pieces[0]], loads[1].fragment_N[pieces[0]]);
+  EXPECT_EQ(loads[0].fragment_Nm[pieces[0]], loads[1].fragment_Nm[pieces[0]]);
+  EXPECT_EQ(loads[0].fragment_points[pieces[1]], loads[1].fragment_points[pieces[1]]);
+  const Vec2 stale_N = loads[0].fragment_N[pieces[1]] - loads[1].fragment_N[pieces[1]];
+  EXPECT_LT(stale_N.norm(), 1e-4 * PlatenScene::kForce_N);
+  EXPECT_GT(recomputed[0], 0);
+  EXPECT_LT(recomputed[0], recomputed[1]); // not the second piece's floor and platen contacts
+  EXPECT_GT(loads[1].fragment_carried_N[pieces[1]], PlatenScene::kForce_N); // it is loaded
+}
+
 // After a split, Newton, FIRE with the affine step, FIRE keeping the points
-// Box2D's manifolds drop, and FIRE with ten times the default travel
-// between collision passes (10 um: two bodies closing by 20 um, the reach
-// of Box2D's manifolds, are still seen) reach plain
-// FIRE's state from the same start: the platen's settlement within 1e-3 of
+// Box2D's manifolds drop, FIRE with ten times the default travel between
+// collision passes (10 um: two bodies closing by 20 um, the reach of Box2D's
+// manifolds, are still seen), and FIRE recomputing only the manifolds of
+// bodies that travelled 2 um reach plain FIRE's state (every manifold at
+// every pass) from the same start: the platen's settlement within 1e-3 of
 // it and every piece within 1e-8 m (each balances to 1e-6 of the loads).
 // Friction 10 everywhere, so that no contact slides: where one slides the
 // answer depends on the path (friction 0.7, a cut at 17 degrees from
@@ -580,14 +633,16 @@ TEST(QuasiStatic, NewtonAffineAndLongCarryReachFiresStateAfterASplit) {
     bool affine;
     double carry_travel_m;
     long keep_dropped_after = 1000000000;
+    double recollide_travel_m = 0.0;
   };
   const Variant variants[] = {
       {"fire", QuasiStaticSolver::fire, false, 1e-6},
       {"fire, affine", QuasiStaticSolver::fire, true, 1e-6},
       {"newton", QuasiStaticSolver::newton, false, 1e-6},
       {"fire, carry 10 um", QuasiStaticSolver::fire, false, 1e-5},
-      {"fire, dropped points kept", QuasiStaticSolver::fire, false, 1e-6, 0}};
-  constexpr int kVariants = 5;
+      {"fire, dropped points kept", QuasiStaticSolver::fire, false, 1e-6, 0},
+      {"fire, recollide travel 2 um", QuasiStaticSolver::fire, false, 1e-6, 1000000000, 2e-6}};
+  constexpr int kVariants = 6;
   double settlement_m[kVariants] = {};
   std::vector<Vec2> pieces[kVariants];
   for (int k = 0; k < kVariants; ++k) {
@@ -606,6 +661,7 @@ TEST(QuasiStatic, NewtonAffineAndLongCarryReachFiresStateAfterASplit) {
     def.quasi_static_affine = variants[k].affine;
     def.quasi_static_carry_travel_m = variants[k].carry_travel_m;
     def.quasi_static_keep_dropped_after = variants[k].keep_dropped_after;
+    def.quasi_static_recollide_travel_m = variants[k].recollide_travel_m;
     Relaxer relaxer(world, def, scene.target());
     const RelaxReport report = relaxer.relaxAfterChange();
     ASSERT_TRUE(report.converged);

@@ -38,6 +38,11 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
   } keep_dropped{world};
   const double keep_reach_m = 2.0 * def.carry_travel_m;
   world.keepDroppedPoints(def.keep_dropped_after == 0, keep_reach_m);
+  struct RecollideTravel {
+    World &world;
+    ~RecollideTravel() { world.setRecollideTravel(0.0); }
+  } recollide_travel{world};
+  world.setRecollideTravel(def.local ? 0.0 : def.recollide_travel_m);
   detail::SoftBodies bodies(world, def, platen);
   const std::vector<int> &alive = bodies.alive;
   const std::size_t fragment_count = bodies.fragment_count;
@@ -234,7 +239,7 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
                          movers.size() != movers_at_collision || travel_m > def.carry_travel_m;
     world.softContactLoads(def.law, &moved, loads, def.local ? &moving : nullptr,
                            collide ? ContactGeometry::collide : ContactGeometry::carry);
-    exact = collide;
+    exact = collide && (def.local || def.recollide_travel_m == 0.0);
     if (collide) {
       travel_m = 0.0;
       movers_at_collision = movers.size();

@@ -63,6 +63,15 @@ struct QuasiStaticDef {
   /// (docs/numerics.md "Travel between collision passes").
   int collide_every = 10;
   double carry_travel_m = 4e-6;
+  /// FIRE: a collision pass recomputes the manifolds of a body's contacts
+  /// only once it has travelled this far since they were last recomputed
+  /// (World::setRecollideTravel); the others are read at the present poses,
+  /// as between passes. A balance is confirmed by a pass over every contact.
+  /// 0: every manifold at every pass. 2 um (a contact's manifold at most
+  /// 4 um stale, the carry travel): a quarter less time per iteration on the
+  /// 200 mm specimen, the ensemble within its scatter (docs/numerics.md
+  /// "Collision passes").
+  double recollide_travel_m = 2e-6;
   /// Move only the bodies out of balance, and those their motion puts out of
   /// balance, instead of every body: the cost of a relaxation then goes with
   /// the region a change disturbs. Converged when a pass over every contact

@@ -44,6 +44,7 @@ RelaxDef referenceOf(RelaxDef def) {
     def.quasi_static_max_iterations *= 5;
     def.quasi_static_local = false;
     def.quasi_static_collide_every = 1;
+    def.quasi_static_recollide_travel_m = 0.0;
     def.quasi_static_solver = QuasiStaticSolver::fire;
     def.quasi_static_affine = false;
   } else {
@@ -224,6 +225,7 @@ QuasiStaticReport Relaxer::quasiStatic(RelaxReport &report, bool local) {
   def.solver = def_.quasi_static_solver;
   def.affine = def_.quasi_static_affine;
   def.carry_travel_m = def_.quasi_static_carry_travel_m * def_.length_scale;
+  def.recollide_travel_m = def_.quasi_static_recollide_travel_m * def_.length_scale;
   def.max_step_m *= def_.length_scale;
   const QuasiStaticReport qs =
       relaxQuasiStatic(world_, def, {platen_.boundary, platen_.applied_force_N});

@@ -274,6 +274,13 @@ std::vector<ParamSpec> oedometerParams() {
                    "carried with its bodies, until it opens or Box2D gives it back (0: from the "
                    "start; docs/numerics.md \"The long relaxations\")",
                    d.relax.quasi_static_keep_dropped_after, 0, 1000000000),
+      numberParam("numerics.quasi_static_recollide_travel_m", "m",
+                  "quasi_static profile, fire: a collision pass recomputes the manifolds of a "
+                  "body's contacts once it has travelled this far since they were last "
+                  "recomputed; the others are read at the bodies' present poses, as between "
+                  "passes, and a balance is confirmed over every contact (0: every manifold at "
+                  "every pass; docs/numerics.md \"Collision passes\")",
+                  d.relax.quasi_static_recollide_travel_m, 0.0, 1e-5),
       integerParam("numerics.quasi_static_max_iterations",
                    "quasi_static profile: iteration cap of one minimisation (a relaxation that "
                    "reaches it is counted in summary.json equilibria_at_step_cap and warned); "
@@ -475,6 +482,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   relax.quasi_static_collide_every = int(p.integer("numerics.quasi_static_collide_every"));
   relax.quasi_static_keep_dropped_after = p.integer("numerics.quasi_static_keep_dropped_after");
   relax.quasi_static_carry_travel_m = p.number("numerics.quasi_static_carry_travel_m");
+  relax.quasi_static_recollide_travel_m = p.number("numerics.quasi_static_recollide_travel_m");
   relax.quasi_static_max_iterations = p.integer("numerics.quasi_static_max_iterations");
   relax.quasi_static_solver = p.text("numerics.quasi_static_solver") == "newton"
                                   ? QuasiStaticSolver::newton

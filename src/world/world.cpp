@@ -150,6 +150,9 @@ void World::createBox2dWorld() {
   if (world_) world_->SetContactListener(nullptr);
   world_.reset(); // before the recorder it calls
   precise_.clear();
+  fragment_collided_.clear();
+  boundary_collided_.clear();
+  fragment_reach_.clear();
   world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
   setGravity(def_.gravity_m_per_s2);
   world_->SetAllowSleeping(false);     // sleeping thresholds are tuned for metres
@@ -425,6 +428,7 @@ void World::collideNow() {
   auto &manager = const_cast<b2ContactManager &>(world_->GetContactManager());
   manager.FindNewContacts();
   manager.Collide();
+  manifolds_recomputed_ += world_->GetContactCount();
 }
 
 void World::updateContacts() {
@@ -476,6 +480,7 @@ void World::setPrecisePose(b2Body *body, double x, double y, double angle) {
                        std::abs(double(pose.rounded_angle - pose.synced_angle)) * pose.reach;
   if (moved > kSyncShareOfMargin * b2_aabbExtension) {
     body->SetTransform(pose.rounded, pose.rounded_angle);
+    if (CollidedPose *collided = collidedPose(body)) collided->proxies_moved = true;
     pose.synced = pose.rounded;
     pose.synced_angle = pose.rounded_angle;
     return;
@@ -671,7 +676,12 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
     localSoftContacts(*moving, evaluate);
     return;
   }
-  collideNow();
+  if (recollide_travel_ > 0.0 && moved) {
+    collideTravelled();
+  } else {
+    collideNow();
+    if (recollide_travel_ > 0.0) rememberCollidedPoses();
+  }
   for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext())
     evaluate(contact);
   if (last_points.empty()) return;
@@ -730,6 +740,79 @@ void World::keepDroppedPoints(bool on, double reach_m) {
     soft_points_.clear();
     kept_impulses_.clear();
   }
+}
+
+void World::setRecollideTravel(double travel_m) {
+  recollide_travel_ = def_.scale.toBox2dLength(travel_m);
+  for (CollidedPose &pose : fragment_collided_) pose.known = false;
+  for (CollidedPose &pose : boundary_collided_) pose.known = false;
+}
+
+World::CollidedPose *World::collidedPose(const b2Body *body) {
+  const BodyRef ref = bodyRef(body);
+  std::vector<CollidedPose> &poses = ref.fragment >= 0 ? fragment_collided_ : boundary_collided_;
+  const int index = ref.fragment >= 0 ? ref.fragment : ref.boundary;
+  if (index < 0) return nullptr; // the anchor
+  if (poses.size() <= std::size_t(index)) poses.resize(std::size_t(index) + 1);
+  return &poses[std::size_t(index)];
+}
+
+void World::rememberCollidedPoses() {
+  for (b2Body *body = world_->GetBodyList(); body; body = body->GetNext()) {
+    if (body->GetType() == b2_staticBody) continue;
+    if (CollidedPose *pose = collidedPose(body))
+      *pose = {body->GetPosition(), body->GetAngle(), true, false};
+  }
+}
+
+void World::collideTravelled() {
+  auto &manager = const_cast<b2ContactManager &>(world_->GetContactManager());
+  manager.FindNewContacts(); // new contacts: pairs of proxies moved since (their bodies are due)
+  if (fragment_reach_.size() < fragments_.size()) fragment_reach_.resize(fragments_.size(), -1.0);
+  // Due: travelled recollide_travel_ since their manifolds were recomputed. A
+  // contact of two bodies not due has moved by less than twice that since.
+  std::vector<b2Body *> due;
+  std::vector<char> fragment_due(fragments_.size(), 0), boundary_due(boundaries_.size(), 0);
+  for (b2Body *body = world_->GetBodyList(); body; body = body->GetNext()) {
+    if (body->GetType() == b2_staticBody) continue;
+    CollidedPose *pose = collidedPose(body);
+    if (!pose) continue;
+    const BodyRef ref = bodyRef(body);
+    double reach = 0.0;
+    if (ref.fragment >= 0) {
+      double &known_reach = fragment_reach_[std::size_t(ref.fragment)];
+      if (known_reach < 0.0) {
+        known_reach = 0.0;
+        for (const b2Fixture *f = body->GetFixtureList(); f; f = f->GetNext()) {
+          b2AABB box;
+          f->GetShape()->ComputeAABB(&box, b2Transform(b2Vec2_zero, b2Rot(0.0f)), 0);
+          for (const b2Vec2 &corner : {box.lowerBound, box.upperBound})
+            known_reach = std::max(known_reach, double(corner.Length()));
+        }
+      }
+      reach = known_reach;
+    }
+    const double travel = double((body->GetPosition() - pose->position).Length()) +
+                          std::abs(double(body->GetAngle() - pose->angle)) * reach;
+    if (pose->known && !pose->proxies_moved && travel < recollide_travel_) continue;
+    *pose = {body->GetPosition(), body->GetAngle(), true, false};
+    due.push_back(body);
+    (ref.fragment >= 0 ? fragment_due[std::size_t(ref.fragment)]
+                       : boundary_due[std::size_t(ref.boundary)]) = 1;
+  }
+  auto isDue = [&](const b2Body *body) {
+    const BodyRef ref = bodyRef(body);
+    if (ref.fragment >= 0) return fragment_due[std::size_t(ref.fragment)] != 0;
+    return ref.boundary >= 0 && boundary_due[std::size_t(ref.boundary)] != 0;
+  };
+  // What Box2D's Collide does, for these bodies' contacts, each once.
+  auto tag = [](b2Body *body) { return body->GetUserData().pointer; };
+  for (b2Body *body : due)
+    for (b2ContactEdge *edge = body->GetContactList(); edge; edge = edge->next) {
+      if (isDue(edge->other) && tag(edge->other) < tag(body)) continue;
+      (edge->contact->*memberOf(ContactUpdate{}))(manager.m_contactListener);
+      ++manifolds_recomputed_;
+    }
 }
 
 void World::localSoftContacts(const MovingBodies &moving,

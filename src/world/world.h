@@ -242,6 +242,17 @@ public:
   /// within `reach_m` of it. Points are keyed from the next collision pass
   /// on; switching off forgets every kept point.
   void keepDroppedPoints(bool on, double reach_m = 0.0);
+  /// From now on a collision pass of softContactLoads with `moved` recomputes
+  /// the manifolds of a body's contacts only once it has travelled
+  /// `travel_m` (centre plus rotation x reach) since they were last
+  /// recomputed, or once its broadphase proxies moved (a new contact may have
+  /// begun); every other manifold is read as it is at the bodies' present
+  /// poses, as a carried pass reads it. A pass without `moved` recomputes
+  /// every manifold. 0 (the default): every manifold at every pass.
+  void setRecollideTravel(double travel_m);
+  /// Contact manifolds Box2D has recomputed in collision passes so far (a
+  /// pass over every contact counts them all): what setRecollideTravel saves.
+  long manifoldsRecomputed() const { return manifolds_recomputed_; }
   /// Largest distance from the centre of mass to the fragment's surface, m:
   /// the lever arm of its contact forces.
   double fragmentBoundingRadius_m(int fragment) const;
@@ -310,6 +321,10 @@ private:
   /// Mass, centre and inertia of every cell of the fragment (not only those with fixtures).
   void applyFragmentMass(int fragment, b2Body *body);
   void collideNow();
+  /// Box2D's collision for the contacts of the bodies due a new manifold
+  /// (setRecollideTravel); every body's pose is remembered at a full pass.
+  void collideTravelled();
+  void rememberCollidedPoses();
   /// softContactLoads over the region of `moving` (see there).
   void localSoftContacts(const MovingBodies &moving,
                          const std::function<void(b2Contact *)> &evaluate);
@@ -361,6 +376,19 @@ private:
     }
   };
   std::vector<PairPoints> pair_points_;
+  /// setRecollideTravel's travel (Box2D units; 0: off) and, by fragment and
+  /// boundary, the pose at which each body's manifolds were last recomputed.
+  double recollide_travel_ = 0.0;
+  long manifolds_recomputed_ = 0;
+  struct CollidedPose {
+    b2Vec2 position{0.0f, 0.0f};
+    float angle = 0.0f;
+    bool known = false;         ///< false: due (new, or not collided since a full pass)
+    bool proxies_moved = false; ///< Box2D's broadphase moved it since
+  };
+  std::vector<CollidedPose> fragment_collided_, boundary_collided_;
+  std::vector<double> fragment_reach_; ///< farthest fixture point from the body origin (units)
+  CollidedPose *collidedPose(const b2Body *body);
   /// Warm-start impulses of contacts that hold() or restore() destroyed, by
   /// fixture ids (lower first) and feature.
   using ImpulseKey = std::tuple<std::int64_t, std::int64_t, std::uint32_t>;
