@@ -150,9 +150,10 @@ void World::createBox2dWorld() {
   if (world_) world_->SetContactListener(nullptr);
   world_.reset(); // before the recorder it calls
   precise_.clear();
+  precise_fragment_.clear();
+  precise_boundary_.clear();
   fragment_collided_.clear();
   boundary_collided_.clear();
-  fragment_reach_.clear();
   world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
   setGravity(def_.gravity_m_per_s2);
   world_->SetAllowSleeping(false);     // sleeping thresholds are tuned for metres
@@ -333,6 +334,7 @@ std::vector<int> World::splitFragment(int fragment_id, const std::vector<Fragmen
   parent.alive = false;
   parent.body = nullptr;
   precise_.erase(old_body);
+  preciseSlot(old_body) = nullptr;
   world_->DestroyBody(old_body);
 
   std::vector<int> ids;
@@ -458,9 +460,23 @@ void World::setBoundaryVelocity(int boundary, double velocity_y_m_per_s) {
       b2Vec2(0.0f, float(velocity_y_m_per_s * s.box2d_units_per_metre / s.box2d_time_per_second)));
 }
 
+World::PrecisePose *&World::preciseSlot(const b2Body *body) {
+  const BodyRef ref = bodyRef(body);
+  std::vector<PrecisePose *> &slots = ref.fragment >= 0 ? precise_fragment_ : precise_boundary_;
+  const std::size_t index = std::size_t(ref.fragment >= 0 ? ref.fragment : ref.boundary);
+  if (slots.size() <= index) slots.resize(index + 1, nullptr);
+  return slots[index];
+}
+
 void World::setPrecisePose(b2Body *body, double x, double y, double angle) {
-  auto [it, added] = precise_.try_emplace(body);
-  PrecisePose &pose = it->second;
+  PrecisePose *&slot = preciseSlot(body);
+  bool added = false;
+  if (!slot) {
+    auto [it, inserted] = precise_.try_emplace(body); // its address outlives rehashing
+    slot = &it->second;
+    added = inserted;
+  }
+  PrecisePose &pose = *slot;
   if (added) {
     pose.synced = body->GetPosition();
     pose.synced_angle = body->GetAngle();
@@ -529,12 +545,14 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
   loads.boundary_y_N.assign(boundary_count, 0.0);
   loads.boundary_points.assign(boundary_count, 0);
   // Centres and the poses placeFragment set (Box2D's float pose is their
-  // rounding), computed once per body on first use.
-  std::vector<Vec2> centre_m(fragment_count);
-  std::vector<box2d_reading::PreciseTransform> fragment_xf(fragment_count),
-      boundary_xf(boundary_count);
-  std::vector<char> fragment_known(fragment_count, 0), boundary_known(boundary_count, 0),
-      centre_known(fragment_count, 0);
+  // rounding), computed once per body on first use; the poses only for a
+  // collision pass.
+  std::vector<Vec2> &centre_m = soft_centre_m_;
+  std::vector<char> &centre_known = soft_centre_known_;
+  centre_m.resize(fragment_count);
+  centre_known.assign(fragment_count, 0);
+  std::vector<box2d_reading::PreciseTransform> fragment_xf, boundary_xf;
+  std::vector<char> fragment_known, boundary_known;
   auto knowCentre = [&](const BodyRef &ref) {
     if (ref.fragment < 0 || centre_known[ref.fragment]) return;
     centre_known[ref.fragment] = 1;
@@ -542,12 +560,12 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
   };
   auto preciseTransform = [&](const b2Body *body) {
     box2d_reading::PreciseTransform xf;
-    const auto it = precise_.find(body);
-    if (it != precise_.end() && it->second.rounded == body->GetPosition() &&
-        it->second.rounded_angle == body->GetAngle()) {
-      xf.position = Vec2(it->second.x, it->second.y);
-      xf.cos = std::cos(it->second.angle);
-      xf.sin = std::sin(it->second.angle);
+    const PrecisePose *precise = preciseSlot(body);
+    if (precise && precise->rounded == body->GetPosition() &&
+        precise->rounded_angle == body->GetAngle()) {
+      xf.position = Vec2(precise->x, precise->y);
+      xf.cos = std::cos(precise->angle);
+      xf.sin = std::sin(precise->angle);
     } else {
       const b2Transform &t = body->GetTransform();
       xf.position = Vec2(t.p.x, t.p.y);
@@ -580,24 +598,36 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
     }
     return Vec2(0.0, moved->boundary_y_m[ref.boundary]);
   };
+  auto countPoint = [&](const BodyRef &ref) {
+    if (ref.fragment >= 0)
+      ++loads.fragment_points[ref.fragment];
+    else
+      ++loads.boundary_points[ref.boundary];
+  };
   auto add = [&](const BodyRef &ref, const Vec2 &force, double magnitude_N, const Vec2 &p) {
     if (ref.fragment >= 0) {
       const Vec2 arm = p - centre_m[ref.fragment];
       loads.fragment_N[ref.fragment] += force;
       loads.fragment_Nm[ref.fragment] += arm.x() * force.y() - arm.y() * force.x();
       loads.fragment_carried_N[ref.fragment] += magnitude_N;
-      ++loads.fragment_points[ref.fragment];
     } else {
       loads.boundary_y_N[ref.boundary] += force.y();
-      ++loads.boundary_points[ref.boundary];
     }
+    countPoint(ref);
   };
   // The springs at a point: normal on the overlap, tangential stretched by
   // the relative motion (of b against a at the point, since the last pass)
   // and capped by friction; stored as Box2D impulses.
   auto load = [&](ContactPoint &point, b2ManifoldPoint &mp, const Vec2 &relative_motion_m) {
+    if (point.separation_m >= 0.0) { // open: no force, but a point of the numerical masses
+      point.normal_force_N = point.tangent_force_N = 0.0;
+      mp.normalImpulse = mp.tangentImpulse = 0.0f;
+      countPoint(point.a);
+      countPoint(point.b);
+      return;
+    }
     const Vec2 tangent(point.normal.y(), -point.normal.x());
-    const double normal_N = law.normal_N_per_m * std::max(0.0, -point.separation_m);
+    const double normal_N = law.normal_N_per_m * -point.separation_m;
     double tangent_N = point.tangent_force_N;
     if (moved) tangent_N -= law.shear_N_per_m * relative_motion_m.dot(tangent);
     const double cap = point.friction * normal_N;
@@ -630,6 +660,10 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
     }
     return;
   }
+  fragment_xf.resize(fragment_count);
+  boundary_xf.resize(boundary_count);
+  fragment_known.assign(fragment_count, 0);
+  boundary_known.assign(boundary_count, 0);
   auto evaluate = [&](b2Contact *contact) {
     if (!contact->IsTouching() || !contact->IsEnabled()) return;
     b2Manifold *manifold = contact->GetManifold();
@@ -768,7 +802,6 @@ void World::rememberCollidedPoses() {
 void World::collideTravelled() {
   auto &manager = const_cast<b2ContactManager &>(world_->GetContactManager());
   manager.FindNewContacts(); // new contacts: pairs of proxies moved since (their bodies are due)
-  if (fragment_reach_.size() < fragments_.size()) fragment_reach_.resize(fragments_.size(), -1.0);
   // Due: travelled recollide_travel_ since their manifolds were recomputed. A
   // contact of two bodies not due has moved by less than twice that since.
   std::vector<b2Body *> due;
@@ -778,20 +811,8 @@ void World::collideTravelled() {
     CollidedPose *pose = collidedPose(body);
     if (!pose) continue;
     const BodyRef ref = bodyRef(body);
-    double reach = 0.0;
-    if (ref.fragment >= 0) {
-      double &known_reach = fragment_reach_[std::size_t(ref.fragment)];
-      if (known_reach < 0.0) {
-        known_reach = 0.0;
-        for (const b2Fixture *f = body->GetFixtureList(); f; f = f->GetNext()) {
-          b2AABB box;
-          f->GetShape()->ComputeAABB(&box, b2Transform(b2Vec2_zero, b2Rot(0.0f)), 0);
-          for (const b2Vec2 &corner : {box.lowerBound, box.upperBound})
-            known_reach = std::max(known_reach, double(corner.Length()));
-        }
-      }
-      reach = known_reach;
-    }
+    const PrecisePose *placed = preciseSlot(body); // none: not moved since the world was made
+    const double reach = placed ? placed->reach : 0.0;
     const double travel = double((body->GetPosition() - pose->position).Length()) +
                           std::abs(double(body->GetAngle() - pose->angle)) * reach;
     if (pose->known && !pose->proxies_moved && travel < recollide_travel_) continue;

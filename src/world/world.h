@@ -376,6 +376,9 @@ private:
     }
   };
   std::vector<PairPoints> pair_points_;
+  /// softContactLoads' fragment centres, m, and which are known (capacity kept).
+  std::vector<Vec2> soft_centre_m_;
+  std::vector<char> soft_centre_known_;
   /// setRecollideTravel's travel (Box2D units; 0: off) and, by fragment and
   /// boundary, the pose at which each body's manifolds were last recomputed.
   double recollide_travel_ = 0.0;
@@ -387,7 +390,6 @@ private:
     bool proxies_moved = false; ///< Box2D's broadphase moved it since
   };
   std::vector<CollidedPose> fragment_collided_, boundary_collided_;
-  std::vector<double> fragment_reach_; ///< farthest fixture point from the body origin (units)
   CollidedPose *collidedPose(const b2Body *body);
   /// Warm-start impulses of contacts that hold() or restore() destroyed, by
   /// fixture ids (lower first) and feature.
@@ -408,6 +410,10 @@ private:
     double reach = 0.0;
   };
   std::unordered_map<const b2Body *, PrecisePose> precise_;
+  /// precise_'s entry of each fragment and boundary (null: none), so that
+  /// the minimiser's placements need no hash lookup.
+  std::vector<PrecisePose *> precise_fragment_, precise_boundary_;
+  PrecisePose *&preciseSlot(const b2Body *body);
   void setPrecisePose(b2Body *body, double x, double y, double angle);
 };
 
