@@ -710,7 +710,8 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
     localSoftContacts(*moving, evaluate);
     return;
   }
-  if (recollide_travel_ > 0.0 && moved) {
+  const bool partial = recollide_travel_ > 0.0 && moved;
+  if (partial) {
     collideTravelled();
   } else {
     collideNow();
@@ -718,21 +719,49 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
   }
   for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext())
     evaluate(contact);
+  const std::size_t last_manifold_points = manifold_points_;
+  manifold_points_ = contacts_.size();
   if (last_points.empty()) return;
-  // The pass's contacts by fixture pair, sorted.
+  // The last pass's points that may have been dropped: those of recomputed
+  // manifolds, and the kept ones (a manifold read as it is keeps its points).
+  auto recomputed = [&](const BodyRef &ref) {
+    return ref.fragment >= 0 ? due_fragment_[std::size_t(ref.fragment)] != 0
+                             : ref.boundary >= 0 && due_boundary_[std::size_t(ref.boundary)] != 0;
+  };
+  std::vector<std::size_t> &checked = checked_points_;
+  checked.clear();
+  for (std::size_t k = 0; k < last_points.size(); ++k)
+    if (!partial || k >= last_manifold_points || recomputed(last_points[k].a) ||
+        recomputed(last_points[k].b))
+      checked.push_back(k);
+  // This pass's points of those pairs, by fixture pair, sorted.
   std::vector<PairPoints> &pairs = pair_points_;
+  pairs.clear();
+  if (partial) {
+    for (std::size_t k : checked) pairs.push_back({last_keys[k].fixture_a, last_keys[k].fixture_b});
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(
+        std::unique(pairs.begin(), pairs.end(),
+                    [](const PairPoints &x, const PairPoints &y) { return !(x < y) && !(y < x); }),
+        pairs.end());
+  }
+  std::vector<PairPoints> &wanted = wanted_pairs_;
+  wanted.swap(pairs);
   pairs.clear();
   for (std::size_t j = 0; j < contacts_.size(); ++j) {
     const PointKey &key = point_keys_[j];
     if (!pairs.empty() && pairs.back().fixture_a == key.fixture_a &&
-        pairs.back().fixture_b == key.fixture_b)
+        pairs.back().fixture_b == key.fixture_b) {
       pairs.back().end = j + 1;
-    else
-      pairs.push_back({key.fixture_a, key.fixture_b, j, j + 1});
+      continue;
+    }
+    const PairPoints pair{key.fixture_a, key.fixture_b, j, j + 1};
+    if (partial && !std::binary_search(wanted.begin(), wanted.end(), pair)) continue;
+    pairs.push_back(pair);
   }
   std::sort(pairs.begin(), pairs.end());
   kept_impulses_.assign(last_points.size(), b2ManifoldPoint{}); // soft_points_ point into it
-  for (std::size_t k = 0; k < last_points.size(); ++k) {
+  for (std::size_t k : checked) {
     // Kept only where the pair still touches on the same reference face
     // (clipping dropped the point), the point still overlaps, and no point
     // of the pair took its place.
@@ -805,7 +834,9 @@ void World::collideTravelled() {
   // Due: travelled recollide_travel_ since their manifolds were recomputed. A
   // contact of two bodies not due has moved by less than twice that since.
   std::vector<b2Body *> due;
-  std::vector<char> fragment_due(fragments_.size(), 0), boundary_due(boundaries_.size(), 0);
+  std::vector<char> &fragment_due = due_fragment_, &boundary_due = due_boundary_;
+  fragment_due.assign(fragments_.size(), 0);
+  boundary_due.assign(boundaries_.size(), 0);
   for (b2Body *body = world_->GetBodyList(); body; body = body->GetNext()) {
     if (body->GetType() == b2_staticBody) continue;
     CollidedPose *pose = collidedPose(body);

@@ -375,7 +375,11 @@ private:
       return std::tie(fixture_a, fixture_b) < std::tie(other.fixture_a, other.fixture_b);
     }
   };
-  std::vector<PairPoints> pair_points_;
+  std::vector<PairPoints> pair_points_, wanted_pairs_;
+  /// The last pass's points that keeping looks at, and how many points of
+  /// the last pass came from manifolds (the rest were kept ones).
+  std::vector<std::size_t> checked_points_;
+  std::size_t manifold_points_ = 0;
   /// softContactLoads' fragment centres, m, and which are known (capacity kept).
   std::vector<Vec2> soft_centre_m_;
   std::vector<char> soft_centre_known_;
@@ -390,6 +394,8 @@ private:
     bool proxies_moved = false; ///< Box2D's broadphase moved it since
   };
   std::vector<CollidedPose> fragment_collided_, boundary_collided_;
+  /// Bodies whose manifolds the last collideTravelled recomputed.
+  std::vector<char> due_fragment_, due_boundary_;
   CollidedPose *collidedPose(const b2Body *body);
   /// Warm-start impulses of contacts that hold() or restore() destroyed, by
   /// fixture ids (lower first) and feature.
