@@ -67,11 +67,11 @@ struct QuasiStaticDef {
   /// only once it has travelled this far since they were last recomputed
   /// (World::setRecollideTravel); the others are read at the present poses,
   /// as between passes. A balance is confirmed by a pass over every contact.
-  /// 0: every manifold at every pass. 2 um (a contact's manifold at most
-  /// 4 um stale, the carry travel): a quarter less time per iteration on the
-  /// 200 mm specimen, the ensemble within its scatter (docs/numerics.md
-  /// "Collision passes").
-  double recollide_travel_m = 2e-6;
+  /// 0: every manifold at every pass. 0.5 um: on the 200 mm specimen a
+  /// quarter less time per iteration, the ensemble within its scatter; at
+  /// 400 mm 2 um lowered the creep strain by a quarter over 3 seeds and
+  /// 0.5 um by a twentieth over 2 (docs/numerics.md "Collision passes").
+  double recollide_travel_m = 5e-7;
   /// Move only the bodies out of balance, and those their motion puts out of
   /// balance, instead of every body: the cost of a relaxation then goes with
   /// the region a change disturbs. Converged when a pass over every contact

@@ -128,7 +128,7 @@ struct RelaxDef {
   /// Quasi-static profile: travel between collision passes, m (QuasiStaticDef::carry_travel_m).
   double quasi_static_carry_travel_m = 4e-6;
   /// Quasi-static profile, FIRE: QuasiStaticDef::recollide_travel_m (m).
-  double quasi_static_recollide_travel_m = 2e-6;
+  double quasi_static_recollide_travel_m = 5e-7;
   /// Quasi-static profile: the minimiser (QuasiStaticDef::solver); the reference's is FIRE.
   QuasiStaticSolver quasi_static_solver = QuasiStaticSolver::fire;
   /// Quasi-static profile, FIRE: the platen's uniform strain mode (QuasiStaticDef::affine).
