@@ -462,6 +462,8 @@ void World::setBoundaryVelocity(int boundary, double velocity_y_m_per_s) {
 
 World::PrecisePose *&World::preciseSlot(const b2Body *body) {
   const BodyRef ref = bodyRef(body);
+  if (ref.fragment < 0 && ref.boundary < 0)
+    throw std::logic_error("a precise pose of a body that is no fragment or boundary");
   std::vector<PrecisePose *> &slots = ref.fragment >= 0 ? precise_fragment_ : precise_boundary_;
   const std::size_t index = std::size_t(ref.fragment >= 0 ? ref.fragment : ref.boundary);
   if (slots.size() <= index) slots.resize(index + 1, nullptr);
@@ -734,19 +736,20 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
     if (!partial || k >= last_manifold_points || recomputed(last_points[k].a) ||
         recomputed(last_points[k].b))
       checked.push_back(k);
-  // This pass's points of those pairs, by fixture pair, sorted.
-  std::vector<PairPoints> &pairs = pair_points_;
-  pairs.clear();
-  if (partial) {
-    for (std::size_t k : checked) pairs.push_back({last_keys[k].fixture_a, last_keys[k].fixture_b});
-    std::sort(pairs.begin(), pairs.end());
-    pairs.erase(
-        std::unique(pairs.begin(), pairs.end(),
-                    [](const PairPoints &x, const PairPoints &y) { return !(x < y) && !(y < x); }),
-        pairs.end());
-  }
+  // This pass's points of those pairs (of every pair after a full pass), by
+  // fixture pair, sorted.
   std::vector<PairPoints> &wanted = wanted_pairs_;
-  wanted.swap(pairs);
+  wanted.clear();
+  if (partial) {
+    for (std::size_t k : checked)
+      wanted.push_back({last_keys[k].fixture_a, last_keys[k].fixture_b});
+    std::sort(wanted.begin(), wanted.end());
+    wanted.erase(
+        std::unique(wanted.begin(), wanted.end(),
+                    [](const PairPoints &x, const PairPoints &y) { return !(x < y) && !(y < x); }),
+        wanted.end());
+  }
+  std::vector<PairPoints> &pairs = pair_points_;
   pairs.clear();
   for (std::size_t j = 0; j < contacts_.size(); ++j) {
     const PointKey &key = point_keys_[j];
