@@ -28,6 +28,18 @@ BodyRef bodyRef(const b2Body *body) {
   return ref;
 }
 
+// A body's entry in per-fragment and per-boundary vectors, grown on demand;
+// null for a body that is neither (the anchor).
+template <class T>
+T *bodySlot(std::vector<T> &by_fragment, std::vector<T> &by_boundary, const b2Body *body) {
+  const BodyRef ref = bodyRef(body);
+  std::vector<T> &slots = ref.fragment >= 0 ? by_fragment : by_boundary;
+  const int index = ref.fragment >= 0 ? ref.fragment : ref.boundary;
+  if (index < 0) return nullptr;
+  if (slots.size() <= std::size_t(index)) slots.resize(std::size_t(index) + 1);
+  return &slots[std::size_t(index)];
+}
+
 BodyRef bodyRef(b2Fixture *fixture) {
   BodyRef ref = bodyRef(fixture->GetBody());
   if (ref.fragment >= 0) ref.cell = int(fixture->GetUserData().pointer) - 1;
@@ -461,13 +473,9 @@ void World::setBoundaryVelocity(int boundary, double velocity_y_m_per_s) {
 }
 
 World::PrecisePose *&World::preciseSlot(const b2Body *body) {
-  const BodyRef ref = bodyRef(body);
-  if (ref.fragment < 0 && ref.boundary < 0)
-    throw std::logic_error("a precise pose of a body that is no fragment or boundary");
-  std::vector<PrecisePose *> &slots = ref.fragment >= 0 ? precise_fragment_ : precise_boundary_;
-  const std::size_t index = std::size_t(ref.fragment >= 0 ? ref.fragment : ref.boundary);
-  if (slots.size() <= index) slots.resize(index + 1, nullptr);
-  return slots[index];
+  PrecisePose **slot = bodySlot(precise_fragment_, precise_boundary_, body);
+  if (!slot) throw std::logic_error("a precise pose of a body that is no fragment or boundary");
+  return *slot;
 }
 
 void World::setPrecisePose(b2Body *body, double x, double y, double angle) {
@@ -726,15 +734,11 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
   if (last_points.empty()) return;
   // The last pass's points that may have been dropped: those of recomputed
   // manifolds, and the kept ones (a manifold read as it is keeps its points).
-  auto recomputed = [&](const BodyRef &ref) {
-    return ref.fragment >= 0 ? due_fragment_[std::size_t(ref.fragment)] != 0
-                             : ref.boundary >= 0 && due_boundary_[std::size_t(ref.boundary)] != 0;
-  };
   std::vector<std::size_t> &checked = checked_points_;
   checked.clear();
   for (std::size_t k = 0; k < last_points.size(); ++k)
-    if (!partial || k >= last_manifold_points || recomputed(last_points[k].a) ||
-        recomputed(last_points[k].b))
+    if (!partial || k >= last_manifold_points || recollided(last_points[k].a) ||
+        recollided(last_points[k].b))
       checked.push_back(k);
   // This pass's points of those pairs (of every pair after a full pass), by
   // fixture pair, sorted.
@@ -815,12 +819,12 @@ void World::setRecollideTravel(double travel_m) {
 }
 
 World::CollidedPose *World::collidedPose(const b2Body *body) {
-  const BodyRef ref = bodyRef(body);
-  std::vector<CollidedPose> &poses = ref.fragment >= 0 ? fragment_collided_ : boundary_collided_;
-  const int index = ref.fragment >= 0 ? ref.fragment : ref.boundary;
-  if (index < 0) return nullptr; // the anchor
-  if (poses.size() <= std::size_t(index)) poses.resize(std::size_t(index) + 1);
-  return &poses[std::size_t(index)];
+  return bodySlot(fragment_collided_, boundary_collided_, body);
+}
+
+bool World::recollided(const BodyRef &ref) const {
+  return ref.fragment >= 0 ? due_fragment_[std::size_t(ref.fragment)] != 0
+                           : ref.boundary >= 0 && due_boundary_[std::size_t(ref.boundary)] != 0;
 }
 
 void World::rememberCollidedPoses() {
@@ -855,16 +859,11 @@ void World::collideTravelled() {
     (ref.fragment >= 0 ? fragment_due[std::size_t(ref.fragment)]
                        : boundary_due[std::size_t(ref.boundary)]) = 1;
   }
-  auto isDue = [&](const b2Body *body) {
-    const BodyRef ref = bodyRef(body);
-    if (ref.fragment >= 0) return fragment_due[std::size_t(ref.fragment)] != 0;
-    return ref.boundary >= 0 && boundary_due[std::size_t(ref.boundary)] != 0;
-  };
   // What Box2D's Collide does, for these bodies' contacts, each once.
   auto tag = [](b2Body *body) { return body->GetUserData().pointer; };
   for (b2Body *body : due)
     for (b2ContactEdge *edge = body->GetContactList(); edge; edge = edge->next) {
-      if (isDue(edge->other) && tag(edge->other) < tag(body)) continue;
+      if (recollided(bodyRef(edge->other)) && tag(edge->other) < tag(body)) continue;
       (edge->contact->*memberOf(ContactUpdate{}))(manager.m_contactListener);
       ++manifolds_recomputed_;
     }

@@ -397,6 +397,8 @@ private:
   /// Bodies whose manifolds the last collideTravelled recomputed.
   std::vector<char> due_fragment_, due_boundary_;
   CollidedPose *collidedPose(const b2Body *body);
+  /// Whether the last collideTravelled recomputed this body's manifolds.
+  bool recollided(const BodyRef &ref) const;
   /// Warm-start impulses of contacts that hold() or restore() destroyed, by
   /// fixture ids (lower first) and feature.
   using ImpulseKey = std::tuple<std::int64_t, std::int64_t, std::uint32_t>;

@@ -22,10 +22,15 @@ def program() -> str:
     return os.environ.get("ROCKCREEP", rockcreep._rockcreep.program)
 
 
-@pytest.fixture(scope="session")
+_small_run = []  # the run and its progress states, made once per pytest process
+
+
+@pytest.fixture
 def small_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("small") / "run"
-    states = []
-    run = rockcreep.run(rockcreep.scenario("oedometer_small"), out, set=TINY, seed=1,
-                        progress=states.append)
-    return run, states
+    if not _small_run:
+        out = tmp_path_factory.mktemp("small") / "run"
+        states = []
+        run = rockcreep.run(rockcreep.scenario("oedometer_small"), out, set=TINY, seed=1,
+                            progress=states.append)
+        _small_run.extend([run, states])
+    return tuple(_small_run)
