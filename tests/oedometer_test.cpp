@@ -96,6 +96,46 @@ TEST(Oedometer, SameSeedSameCreepCurve) {
   }
 }
 
+TEST(Oedometer, TheWorldIsMadeAgainAfterTheSetWorkAndAResumeThereGivesTheRows) {
+  // The boundary hook (checkpoints, stops) is called where the world is made
+  // again: after loading, then once the rows since the last call have cost
+  // numerics.rebuild_after_iterations. A run stopped at the second such
+  // boundary and resumed gives the rows of the run never stopped.
+  OedometerDef def = tinySpecimen({"numerics.rebuild_after_iterations=1500"});
+  const OedometerResult full = runOedometer(def, 3);
+  std::vector<long> work_at_calls;
+  std::vector<std::size_t> rows_at_calls;
+  long work = 0;
+  std::size_t rows = 0;
+  std::string saved;
+  OedometerHooks hooks;
+  hooks.rows = [&](const std::vector<FailureRow> &, const CreepRow &row) {
+    work += row.steps;
+    ++rows;
+  };
+  hooks.boundary = [&](const std::function<std::string()> &state) {
+    work_at_calls.push_back(work);
+    rows_at_calls.push_back(rows);
+    work = 0;
+    if (work_at_calls.size() < 2) return false;
+    saved = state();
+    return true;
+  };
+  const OedometerResult stopped = runOedometer(def, 3, "", hooks);
+  ASSERT_TRUE(stopped.interrupted);
+  ASSERT_EQ(rows_at_calls.size(), 2u);
+  EXPECT_EQ(rows_at_calls[0], 1u); // the loading row
+  EXPECT_GE(work_at_calls[1], 1500);
+  EXPECT_GT(rows_at_calls[1], rows_at_calls[0] + 1) << "no boundary was passed by";
+  const OedometerResult resumed = resumeOedometer(def, saved, "saved", "", {});
+  ASSERT_EQ(resumed.creep.size(), full.creep.size());
+  for (std::size_t i = 0; i < full.creep.size(); ++i) {
+    EXPECT_EQ(resumed.creep[i].time_s, full.creep[i].time_s) << i;
+    EXPECT_EQ(resumed.creep[i].axial_strain, full.creep[i].axial_strain) << i;
+    EXPECT_EQ(resumed.creep[i].steps, full.creep[i].steps) << i;
+  }
+}
+
 TEST(Oedometer, CompressibilityIndexFollowsEquation14) {
   OedometerResult r;
   r.creep = {{0.0, 0, 0.001, 0.3, "loading"},

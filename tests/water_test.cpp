@@ -135,7 +135,8 @@ OedometerDef tinyWettingSpecimen(double wetting_s) {
                                          "water.relative_humidity=0.1",
                                          "water.schedule_time_s=[" + std::to_string(wetting_s) +
                                              "]",
-                                         "water.schedule_relative_humidity=[1.0]"};
+                                         "water.schedule_relative_humidity=[1.0]",
+                                         "numerics.rebuild_after_iterations=0"}; // stops anywhere
   const RunContext context =
       resolveScenario(sourceFile("scenarios/oedometer_small.toml"), sets, "/tmp/unused");
   return oedometerDef(context.params, context.scenario_file);

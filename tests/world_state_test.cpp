@@ -151,3 +151,45 @@ TEST(WorldState, RestoredWorldKeepsItsWarmStart) {
   EXPECT_LT(warm_error_N, 1e-3 * carried_N);
   EXPECT_LT(20.0 * warm_error_N, cold_error_N) << warm_error_N << " N against " << cold_error_N;
 }
+
+TEST(WorldState, MadeAgainWhereTheMinimiserPlacedItsBodies) {
+  // The minimiser places bodies at double poses that Box2D's floats round;
+  // the state keeps them, so a world made again from it (at every event
+  // boundary) has the same soft-contact loads to the last bit. The same
+  // state with the float poses alone changes them by kn times the rounding.
+  BoxScene scene;
+  scene.steps(3000);
+  World &world = *scene.world;
+  // Pressed into each other by tens of micrometres, by steps no float holds.
+  for (int id : world.aliveFragments())
+    world.placeFragment(id, world.fragmentCentre_m(id) + Vec2(3.3e-9, -2.1e-5 * (id + 1)),
+                        world.fragmentPose(id).angle_rad + 1.1e-8);
+  world.placeBoundary(scene.platen, world.boundaryPosition_m(scene.platen).y() - 9.1e-5);
+  world.finishPlacing();
+  const SoftContactLaw law;
+  BodyLoads placed, again, rounded;
+  world.softContactLoads(law, nullptr, placed);
+  const WorldState state = world.state();
+  WorldState floats = state;
+  for (BodyState &b : floats.bodies) {
+    b.precise_x = b.x;
+    b.precise_y = b.y;
+    b.precise_angle = b.angle;
+  }
+  World made(state.def), made_from_floats(state.def);
+  made.restore(stateOf(bytesOf(state)));
+  made_from_floats.restore(floats);
+  made.softContactLoads(law, nullptr, again);
+  made_from_floats.softContactLoads(law, nullptr, rounded);
+  double largest_change_N = 0.0, largest_N = 0.0;
+  for (int id : world.aliveFragments()) {
+    EXPECT_EQ(again.fragment_N[id], placed.fragment_N[id]) << id;
+    EXPECT_EQ(again.fragment_Nm[id], placed.fragment_Nm[id]) << id;
+    largest_change_N =
+        std::max(largest_change_N, (rounded.fragment_N[id] - placed.fragment_N[id]).norm());
+    largest_N = std::max(largest_N, placed.fragment_N[id].norm());
+  }
+  EXPECT_EQ(again.boundary_y_N[scene.platen], placed.boundary_y_N[scene.platen]);
+  EXPECT_GT(largest_N, 100.0); // pressed: contacts carry load
+  EXPECT_GT(largest_change_N, 1e-3) << "the float poses alone should move the loads";
+}

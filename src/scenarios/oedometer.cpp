@@ -207,6 +207,7 @@ void OedometerTest::fail(const CrackEvaluation &crack, double time_s, const char
 
 void OedometerTest::record(const char *kind, long steps, const std::vector<CrackEvaluation> &cracks,
                            double time_s) {
+  work_since_rebuild_ += steps;
   CreepRow row;
   row.time_s = time_s;
   row.steps = steps;

@@ -123,6 +123,10 @@ struct OedometerDef {
   /// Bench: after every failure's relaxation, settle on with the reference
   /// criteria and record what still changes (OedometerResult::defects).
   bool probe_defect = false;
+  /// The Box2D world is made again from its plain state (and a checkpoint
+  /// can be written) at the first event boundary after this many relaxation
+  /// iterations and Box2D steps since the last time; 0: at every boundary.
+  long rebuild_after_iterations = 2000;
   int velocity_iterations = 20;
   int position_iterations = 8;
 };

@@ -310,6 +310,12 @@ std::vector<ParamSpec> oedometerParams() {
                    1, 1e6),
       integerParam("numerics.max_settle_steps", "step cap per equilibrium (warned)",
                    d.relax.max_settle_steps, 10, 1e9),
+      integerParam("numerics.rebuild_after_iterations",
+                   "the Box2D world is made again from its plain state, and a checkpoint or a "
+                   "stop can happen, at the first event boundary after this many relaxation "
+                   "iterations and Box2D steps since the last (0: at every boundary); results "
+                   "depend on it, not on when checkpoints are written or a run is stopped",
+                   d.rebuild_after_iterations, 0, 1e9),
       flagParam("numerics.defect_probe",
                 "bench: after every failure's relaxation settle on with the reference criteria "
                 "and write what still changes to defect.csv (changes the run)",
@@ -333,8 +339,9 @@ std::vector<ParamSpec> oedometerParams() {
           "one; 0: none",
           d.relax.max_rounds, 0, 100),
       integerParam("checkpoint.every_failures",
-                   "write checkpoint.bin at the first event boundary after this many failures "
-                   "since the last (0: not by count); results do not depend on it",
+                   "write checkpoint.bin at the first rebuild boundary (see "
+                   "numerics.rebuild_after_iterations) after this many failures since the last "
+                   "(0: not by count); results do not depend on it",
                    100, 0, 1e9),
       numberParam("checkpoint.every_minutes", "min",
                   "and at the first boundary this many minutes of wall time after the last (0: "
@@ -491,6 +498,7 @@ OedometerDef oedometerDef(const ParamSet &p, const std::string &scenario_file) {
   relax.neighbourhood_diameters = p.number("numerics.neighbourhood_diameters");
   relax.max_rounds = int(p.integer("numerics.neighbourhood_rounds"));
   d.probe_defect = p.flag("numerics.defect_probe");
+  d.rebuild_after_iterations = p.integer("numerics.rebuild_after_iterations");
   DampedDynamicsDef &dynamics = relax.dynamics;
   dynamics.local_damping = p.number("numerics.paper.local_damping");
   dynamics.time_step_s = p.number("numerics.paper.time_step_s");

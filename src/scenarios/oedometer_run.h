@@ -60,7 +60,8 @@ private:
   /// when a relaxation goes unstable.
   OedometerResult continueRun(const std::string &vtk_dir);
   OedometerResult runEvents(const std::string &vtk_dir);
-  /// The world made again, the caller's checkpoint; true: stop.
+  /// At a rebuild boundary (OedometerDef::rebuild_after_iterations): the
+  /// world made again, the caller's checkpoint; true: stop.
   bool eventBoundary();
   /// The run's whole state with the given world (resume() reads it).
   std::string stateBytes(const WorldState &world);
@@ -143,6 +144,8 @@ private:
   const char *stage_ = "preparing"; ///< of OedometerHooks::stage; not part of the state
   long stage_steps_ = 0;
   std::optional<WorldState> resumed_state_; ///< the checkpoint's, until the first boundary
+  long work_since_rebuild_ = 0; ///< iterations and steps recorded since the world was made again
+  bool rebuilt_once_ = false;
   /// The last boundary's state (with OedometerHooks::unstable only): its world
   /// and stateBytes of it, kept apart so a boundary only moves the world.
   std::optional<WorldState> boundary_world_;

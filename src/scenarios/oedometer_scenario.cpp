@@ -317,7 +317,8 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
     ++creep_rows;
   };
   // Checkpoints: at the first boundary (after loading, often the longest
-  // stretch), then by failures and minutes, and on a stop signal.
+  // stretch), then by failures and minutes, and on a stop signal; only at
+  // the boundaries where the world is made again (eventBoundary).
   const std::int64_t every_failures = context.params.integer("checkpoint.every_failures");
   const double every_s = 60.0 * context.params.number("checkpoint.every_minutes");
   bool any_checkpoint = resume;
@@ -326,15 +327,27 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
   std::size_t checkpoint_bytes = 0;
   std::uint64_t last_events = event_rows;
   auto last_time = std::chrono::steady_clock::now();
-  auto writeCheckpoint = [&](const std::string &state) {
+  // The rows on disk at the last boundary: a checkpoint of its state counts them.
+  Checkpoint rows_at_boundary;
+  auto rowsNow = [&] {
+    Checkpoint rows;
+    rows.creep_rows = creep_rows;
+    rows.creep_bytes = creep_file->sizeBytes();
+    rows.creep_checksum = creep_file->checksum();
+    rows.event_rows = event_rows;
+    rows.event_bytes = events_file->sizeBytes();
+    rows.event_checksum = events_file->checksum();
+    return rows;
+  };
+  auto writeCheckpoint = [&](Checkpoint checkpoint, const std::string &state) {
     const auto started = std::chrono::steady_clock::now();
     // The rows the checkpoint counts are on disk before it is.
     creep_file->sync();
     events_file->sync();
-    const std::string bytes =
-        checkpointBytes(Checkpoint{buildIdentity().text(), identity, creep_rows,
-                                   creep_file->sizeBytes(), creep_file->checksum(), event_rows,
-                                   events_file->sizeBytes(), events_file->checksum(), state});
+    checkpoint.build = buildIdentity().text();
+    checkpoint.run = identity;
+    checkpoint.state = state;
+    const std::string bytes = checkpointBytes(checkpoint);
     writeFileAtomic(checkpoint_path, bytes);
     syncFile(checkpoint_path);
     checkpoint_s +=
@@ -342,7 +355,7 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
     ++checkpoints_written;
     checkpoint_bytes = bytes.size();
     any_checkpoint = true;
-    last_events = event_rows;
+    last_events = checkpoint.event_rows;
     last_time = std::chrono::steady_clock::now();
   };
   hooks.boundary = [&](const std::function<std::string()> &state) {
@@ -352,16 +365,19 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
     const bool due = !any_checkpoint ||
                      (every_failures > 0 && event_rows >= last_events + every_failures) ||
                      (every_s > 0.0 && since_s >= every_s) || signal != 0;
+    rows_at_boundary = rowsNow();
     if (!due) return false;
-    writeCheckpoint(state());
+    writeCheckpoint(rows_at_boundary, state());
     return signal != 0;
   };
-  // Unstable: the rows on disk end at the last boundary (an event's rows are
-  // streamed after its relaxation), so its state and they make a checkpoint.
+  // Unstable: the last boundary's state and the rows on disk there make a
+  // checkpoint; the rows of the events since are cut off.
   std::uint64_t last_good_events = 0;
   hooks.unstable = [&](const std::string &last_good_state, const std::string &) {
-    writeCheckpoint(last_good_state);
-    last_good_events = event_rows;
+    writeCheckpoint(rows_at_boundary, last_good_state);
+    creep_file = LineAppender::cutTo(creep_path, rows_at_boundary.creep_bytes);
+    events_file = LineAppender::cutTo(events_path, rows_at_boundary.event_bytes);
+    last_good_events = rows_at_boundary.event_rows;
   };
 
   const OedometerResult result = [&] {

@@ -55,7 +55,7 @@ namespace detail {
 
 // 3: preparation steps, time; 4: how each relaxation ended; 5: the humidity
 // schedule's piece, RH per row
-constexpr char kStateMagic[] = "rockcreep oedometer state 5";
+constexpr char kStateMagic[] = "rockcreep oedometer state 6";
 
 template <class A> void OedometerTest::fields(A &a) {
   a(result_, top_, top_half_thickness_m_, bottom_surface_y_m_, applied_force_N_, min_cell_radius_m_,
@@ -91,6 +91,13 @@ bool OedometerTest::eventBoundary() {
   // checkpoint or not, and a checkpoint holds that state: a resumed run makes
   // the same world from the same state. A resumed run's first boundary is
   // the checkpoint's own, its world just made from it.
+  // A rebuild costs about what 80 iterations do on the 200 mm specimen: it
+  // waits for the relaxations to have cost far more (the wait is a count,
+  // not a clock, so the results do not depend on when a run is stopped).
+  if (!resumed_state_ && rebuilt_once_ && work_since_rebuild_ < def_.rebuild_after_iterations)
+    return false;
+  rebuilt_once_ = true; // the first boundary, after loading, is one
+  work_since_rebuild_ = 0;
   const auto start = Clock::now();
   WorldState state;
   if (resumed_state_) {

@@ -94,16 +94,6 @@ b2PrismaticJoint *slideOf(b2Body *body) {
   return nullptr;
 }
 
-BodyState bodyState(const b2Body *body) {
-  const b2Vec2 p = body->GetPosition(), v = body->GetLinearVelocity();
-  return {p.x, p.y, body->GetAngle(), v.x, v.y, body->GetAngularVelocity()};
-}
-
-void setMotion(b2Body *body, const BodyState &state) {
-  body->SetLinearVelocity(b2Vec2(state.vx, state.vy));
-  body->SetAngularVelocity(state.spin);
-}
-
 } // namespace
 
 Vec2 Pose::rotateToWorld(const Vec2 &v) const {
@@ -516,6 +506,28 @@ void World::setPrecisePose(b2Body *body, double x, double y, double angle) {
   b2Sweep &sweep = body->*memberOf(BodySweep{});
   sweep.c = sweep.c0 = b2Mul(xf, sweep.localCenter);
   sweep.a = sweep.a0 = pose.rounded_angle;
+}
+
+BodyState World::bodyState(const b2Body *body) const {
+  const b2Vec2 p = body->GetPosition(), v = body->GetLinearVelocity();
+  BodyState state{p.x, p.y, body->GetAngle(), v.x, v.y, body->GetAngularVelocity(),
+                  p.x, p.y, body->GetAngle()};
+  const auto precise = precise_.find(body);
+  if (precise != precise_.end() && precise->second.rounded == p &&
+      precise->second.rounded_angle == body->GetAngle()) {
+    state.precise_x = precise->second.x;
+    state.precise_y = precise->second.y;
+    state.precise_angle = precise->second.angle;
+  }
+  return state;
+}
+
+void World::placeAsRecorded(b2Body *body, const BodyState &state) {
+  if (state.precise_x != state.x || state.precise_y != state.y ||
+      state.precise_angle != state.angle)
+    setPrecisePose(body, state.precise_x, state.precise_y, state.precise_angle);
+  body->SetLinearVelocity(b2Vec2(state.vx, state.vy));
+  body->SetAngularVelocity(state.spin);
 }
 
 void World::finishPlacing() {
@@ -1059,13 +1071,13 @@ void World::restore(const WorldState &state) {
     if (!fragments_[i].alive) continue;
     const BodyState &b = state.bodies.at(i);
     fragments_[i].body = createFragmentBody(int(i), b2Vec2(b.x, b.y), b.angle);
-    setMotion(fragments_[i].body, b);
+    placeAsRecorded(fragments_[i].body, b);
   }
   for (std::size_t i = 0; i < boundary_defs_.size(); ++i) {
     const BoundaryState &made = boundary_defs_[i];
     b2Body *body = createBoundaryBody(int(i));
     body->SetTransform(b2Vec2(made.body.x, made.body.y), made.body.angle);
-    setMotion(body, made.body);
+    placeAsRecorded(body, made.body);
     if (b2PrismaticJoint *slide = slideOf(body))
       slide->*memberOf(PrismaticImpulse{}) = b2Vec2(made.slide_impulse[0], made.slide_impulse[1]);
     boundaries_.push_back(body);

@@ -79,6 +79,12 @@ struct BodyState {
   float angle = 0.0f;         ///< rad
   float vx = 0.0f, vy = 0.0f; ///< centre-of-mass velocity
   float spin = 0.0f;          ///< angular velocity
+  /// The pose the minimiser placed the body at, which x, y and angle round
+  /// (equal to them where nothing placed it): a world made again from the
+  /// state stands where this one stood to the last bit. A float's rounding,
+  /// up to 8 nm at 200 mm, is kn times 8 nm = 5 N at a contact, near the
+  /// 6 N tolerance of a 5 mm grain's balance at 1.14 MPa.
+  double precise_x = 0.0, precise_y = 0.0, precise_angle = 0.0;
 };
 
 /// A boundary as it was made, and its motion now.
@@ -423,6 +429,10 @@ private:
   std::vector<PrecisePose *> precise_fragment_, precise_boundary_;
   PrecisePose *&preciseSlot(const b2Body *body);
   void setPrecisePose(b2Body *body, double x, double y, double angle);
+  /// A body's Box2D numbers and its precise pose; a body made at the
+  /// recorded float pose given back its precise pose and its motion.
+  BodyState bodyState(const b2Body *body) const;
+  void placeAsRecorded(b2Body *body, const BodyState &state);
 };
 
 /// Net force that fragments exert on a boundary through the given contacts, N per m.

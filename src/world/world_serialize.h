@@ -27,7 +27,7 @@ template <class A> void serialize(A &a, Fragment &f) {
   a(f.particle, f.cells, f.bonds, f.alive);
 }
 template <class A> void serialize(A &a, BodyState &b) {
-  a(b.x, b.y, b.angle, b.vx, b.vy, b.spin);
+  a(b.x, b.y, b.angle, b.vx, b.vy, b.spin, b.precise_x, b.precise_y, b.precise_angle);
 }
 template <class A> void serialize(A &a, BoundaryState &b) {
   a(b.centre_m, b.half_size_m, b.motion, b.friction, b.mass_kg, b.force_y_N, b.body,
