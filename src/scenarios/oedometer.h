@@ -218,6 +218,7 @@ struct OedometerResult {
   RelaxCounts relax_counts;
   double time_settling_s = 0.0, time_contacts_s = 0.0, time_bonds_s = 0.0, time_cracks_s = 0.0;
   double time_rebuild_s = 0.0;  ///< making the world again at event boundaries
+  int rebuilds = 0;             ///< how many times (numerics.rebuild_after_iterations)
   double time_relaxing_s = 0.0; ///< of time_settling_s, the relaxations after failures
   std::vector<CreepRow> creep;
   std::vector<FailureRow> failures;

@@ -489,8 +489,7 @@ void runOrResumeOedometer(const RunContext &context, bool resume) {
       {"bond_solves", result.time_bonds_s},
       {"crack_evaluation", result.time_cracks_s},
       {"world_rebuild", result.time_rebuild_s},
-      {"world_rebuilds", std::count_if(result.creep.begin(), result.creep.end(),
-                                       [](const CreepRow &r) { return r.kind != "end"; })},
+      {"world_rebuilds", result.rebuilds},
       {"checkpoints", checkpoint_s},
       {"checkpoints_written", checkpoints_written},
       {"checkpoint_bytes", checkpoint_bytes}};

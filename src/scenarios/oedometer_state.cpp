@@ -37,8 +37,8 @@ template <class A> void serialize(A &a, OedometerResult &r) {
     r.preparation_time_s, r.preparation_end_stress_Pa, r.initial_height_m, r.instantaneous_strain,
     r.instantaneous_elastic_strain, r.final_strain, r.end_time_s, r.stop_reason,
     r.warnings_step_cap, r.relax_counts, r.time_settling_s, r.time_contacts_s, r.time_bonds_s,
-    r.time_cracks_s, r.time_rebuild_s, r.time_relaxing_s, r.creep, r.failures, r.defects,
-    r.fragments_prepared, r.fragments_final);
+    r.time_cracks_s, r.time_rebuild_s, r.rebuilds, r.time_relaxing_s, r.creep, r.failures,
+    r.defects, r.fragments_prepared, r.fragments_final);
 }
 template <class A> void serialize(A &a, MtsResult &m) {
   a(m.kink_angle_rad, m.equivalent_Pa_sqrt_m);
@@ -55,7 +55,7 @@ namespace detail {
 
 // 3: preparation steps, time; 4: how each relaxation ended; 5: the humidity
 // schedule's piece, RH per row
-constexpr char kStateMagic[] = "rockcreep oedometer state 6";
+constexpr char kStateMagic[] = "rockcreep oedometer state 7";
 
 template <class A> void OedometerTest::fields(A &a) {
   a(result_, top_, top_half_thickness_m_, bottom_surface_y_m_, applied_force_N_, min_cell_radius_m_,
@@ -87,13 +87,14 @@ OedometerResult OedometerTest::resume(const std::string &state, const std::strin
 }
 
 bool OedometerTest::eventBoundary() {
-  // The world is made again from its plain state at every boundary,
+  // At a rebuild boundary the world is made again from its plain state,
   // checkpoint or not, and a checkpoint holds that state: a resumed run makes
   // the same world from the same state. A resumed run's first boundary is
-  // the checkpoint's own, its world just made from it.
-  // A rebuild costs about what 80 iterations do on the 200 mm specimen: it
-  // waits for the relaxations to have cost far more (the wait is a count,
-  // not a clock, so the results do not depend on when a run is stopped).
+  // the checkpoint's own, its world just made from it. The first boundary,
+  // after loading, is one; then a rebuild (what about 80 iterations cost on
+  // the 200 mm specimen) waits until the relaxations since have cost far
+  // more. The wait is a count, not a clock: results do not depend on when
+  // checkpoints are written or a run is stopped.
   if (!resumed_state_ && rebuilt_once_ && work_since_rebuild_ < def_.rebuild_after_iterations)
     return false;
   rebuilt_once_ = true; // the first boundary, after loading, is one
@@ -106,6 +107,7 @@ bool OedometerTest::eventBoundary() {
   } else {
     state = world_->state();
     world_->restore(state);
+    ++result_.rebuilds; // a resumed run's first was counted by the run it continues
   }
   result_.time_rebuild_s += secondsSince(start);
   const bool stop = hooks_.boundary && hooks_.boundary([&] { return stateBytes(state); });
