@@ -19,7 +19,10 @@ import time
 BINARY = sys.argv[1]
 SOURCE = pathlib.Path(__file__).resolve().parent.parent
 SCENARIO = SOURCE / "scenarios" / "oedometer_small.toml"
-COMMON = ["--seed", "1", "--quiet", "--set", "test.max_events=60", *sys.argv[2:]]
+# The world made again (where checkpoints and stops can be) every few
+# failures, so that a SIGTERM five failures before the end still meets one.
+COMMON = ["--seed", "1", "--quiet", "--set", "test.max_events=60",
+          "--set", "numerics.rebuild_after_iterations=400", *sys.argv[2:]]
 COMPARED = ["creep.csv", "events.csv", "psd_initial.csv", "psd_final.csv", "psd_sieves.csv",
             "snapshots/final/fragments.csv", "snapshots/final/bonds.csv", "vtk/run.pvd",
             "vtk/final.vtp", "vtk/final_bonds.vtp"]
