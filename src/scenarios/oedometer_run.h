@@ -145,7 +145,7 @@ private:
   long stage_steps_ = 0;
   std::optional<WorldState> resumed_state_; ///< the checkpoint's, until the first boundary
   long work_since_rebuild_ = 0; ///< iterations and steps recorded since the world was made again
-  bool rebuilt_once_ = false;
+  bool rebuilt_once_ = false;   ///< the first boundary, after loading, rebuilds whatever the work
   /// The last boundary's state (with OedometerHooks::unstable only): its world
   /// and stateBytes of it, kept apart so a boundary only moves the world.
   std::optional<WorldState> boundary_world_;

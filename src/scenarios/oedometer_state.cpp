@@ -54,7 +54,8 @@ template <class A> void serialize(A &a, PvdCollection::Dataset &d) {
 namespace detail {
 
 // 3: preparation steps, time; 4: how each relaxation ended; 5: the humidity
-// schedule's piece, RH per row
+// schedule's piece, RH per row; 6: the minimiser's precise poses; 7: the
+// count of rebuilds
 constexpr char kStateMagic[] = "rockcreep oedometer state 7";
 
 template <class A> void OedometerTest::fields(A &a) {
@@ -97,7 +98,7 @@ bool OedometerTest::eventBoundary() {
   // checkpoints are written or a run is stopped.
   if (!resumed_state_ && rebuilt_once_ && work_since_rebuild_ < def_.rebuild_after_iterations)
     return false;
-  rebuilt_once_ = true; // the first boundary, after loading, is one
+  rebuilt_once_ = true;
   work_since_rebuild_ = 0;
   const auto start = Clock::now();
   WorldState state;
