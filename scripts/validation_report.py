@@ -499,7 +499,7 @@ def cmd_report():
         "Running the command again skips complete runs and rewrites this file, but for sections "
         "6-8: each comes from its own study's sweeps and script, named there, and is kept. "
         "Those sweeps ran on builds up to commit 6199a6c, whose FIRE collided after 1 um of "
-        "travel and stepped at most 1.0 (today 4 um and 1.5: the same ensemble statistics, not "
+        "travel and stepped at most 1.0 (the defaults are 4 um and 1.5: the same ensemble statistics, not "
         "the same runs; docs/numerics.md \"Travel between collision passes\").")
     add("")
     add(f"- machine: {info.get('cpu', 'n/a')}, {info.get('cores', '?')} cores, {info.get('os', '')}, "
