@@ -8,6 +8,8 @@ finished run directories (each with manifest.json, summary.json, creep.csv).
     python3 bench/seed_scatter.py OUT.csv 200mm=runs/e200 400mm=runs/e400 --note "..."
     python3 bench/seed_scatter.py --figure FIGURE.png 200mm=runs/e200 400mm=runs/e400
         # matplotlib: /usr/bin/python3
+    python3 bench/seed_scatter.py --paired OUT.csv A B
+        # each figure of B less A's, seed by seed: mean +- standard error
 """
 import argparse
 import csv
@@ -128,6 +130,34 @@ def write(out, groups, note):
     print(summary.read_text())
 
 
+PAIRED = ["iterations_per_relaxation_mean", "iterations_per_relaxation_median", "failures",
+          "relaxation_ms_per_failure", "ms_per_iteration", "world_rebuild_s",
+          "instantaneous_strain", "creep_strain", "lambda_t", "clusters_broken"]
+
+
+def paired(csv_path, first, second):
+    """The differences of `second` from `first` over the seeds both ran: a
+    paired design (the same specimen per seed), so the seed scatter of
+    either setting cancels."""
+    with open(csv_path) as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    by_seed = {label: {r["seed"]: r for r in rows if r["specimen"] == label}
+               for label in (first, second)}
+    seeds = sorted(set(by_seed[first]) & set(by_seed[second]), key=int)
+    if len(seeds) < 2:
+        raise SystemExit(f"{csv_path}: {first} and {second} share {len(seeds)} seed(s), need 2")
+    print(f"{second} less {first}, seeds {' '.join(seeds)} (mean +- standard error)")
+    print(f"| figure | {first} | {second} | paired difference |")
+    print("| --- | --- | --- | --- |")
+    for name in PAIRED:
+        a = [float(by_seed[first][s][name]) for s in seeds]
+        b = [float(by_seed[second][s][name]) for s in seeds]
+        d = [y - x for x, y in zip(a, b)]
+        error = statistics.stdev(d) / math.sqrt(len(d))
+        print(f"| {name} | {statistics.mean(a):.4g} | {statistics.mean(b):.4g} | "
+              f"{statistics.mean(d):+.3g} +- {error:.2g} |")
+
+
 def figure(png, groups):
     import matplotlib
     matplotlib.use("Agg")
@@ -157,9 +187,14 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--figure", action="store_true", help="draw FIGURE.png from the runs")
-    parser.add_argument("paths", nargs="+", help="OUT.csv (or FIGURE.png) LABEL=DIR ...")
+    parser.add_argument("--paired", nargs=3, metavar=("CSV", "A", "B"),
+                        help="paired differences of setting B from A in a written CSV")
+    parser.add_argument("paths", nargs="*", help="OUT.csv (or FIGURE.png) LABEL=DIR ...")
     parser.add_argument("--note", default="", help="what else ran on the machine")
     args = parser.parse_args()
+    if args.paired:
+        paired(*args.paired)
+        return
     files = [p for p in args.paths if "=" not in p]
     groups = [tuple(p.split("=", 1)) for p in args.paths if "=" in p]
     if not groups or len(files) != 1:
