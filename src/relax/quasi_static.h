@@ -67,10 +67,10 @@ struct QuasiStaticDef {
   /// only once it has travelled this far since they were last recomputed
   /// (World::setRecollideTravel); the others are read at the present poses,
   /// as between passes. A balance is confirmed by a pass over every contact.
-  /// 0: every manifold at every pass. 0.5 um: on the 200 mm specimen a
-  /// quarter less time per iteration, the ensemble within its scatter; at
-  /// 400 mm 2 um lowered the creep strain by a quarter over 3 seeds and
-  /// 0.5 um by a twentieth over 2 (docs/numerics.md "Collision passes").
+  /// 0: every manifold at every pass. 0.5 um: the 200 mm ensemble (12
+  /// seeds) and the 400 mm one (4 seeds) within their scatter, 30 % less
+  /// relaxation time per failure at 400 mm; 2 um lowered the 400 mm creep
+  /// strain by a quarter (docs/numerics.md "Collision passes").
   double recollide_travel_m = 5e-7;
   /// Move only the bodies out of balance, and those their motion puts out of
   /// balance, instead of every body: the cost of a relaxation then goes with
