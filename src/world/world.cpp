@@ -151,7 +151,6 @@ World::World(const WorldDef &def) : def_(def) {
 void World::createBox2dWorld() {
   if (world_) world_->SetContactListener(nullptr);
   world_.reset(); // before the recorder it calls
-  precise_.clear();
   precise_fragment_.clear();
   precise_boundary_.clear();
   fragment_collided_.clear();
@@ -335,8 +334,7 @@ std::vector<int> World::splitFragment(int fragment_id, const std::vector<Fragmen
   const int particle_id = parent.particle;
   parent.alive = false;
   parent.body = nullptr;
-  precise_.erase(old_body);
-  preciseSlot(old_body) = nullptr;
+  preciseSlot(old_body) = PrecisePose{};
   world_->DestroyBody(old_body);
 
   std::vector<int> ids;
@@ -448,7 +446,7 @@ void World::placeFragment(int fragment, const Vec2 &centre_m, double angle_rad) 
   const double c = std::cos(angle_rad), sn = std::sin(angle_rad);
   const double x = s.toBox2dLength(centre_m.x()) - (c * local.x - sn * local.y);
   const double y = s.toBox2dLength(centre_m.y()) - (sn * local.x + c * local.y);
-  setPrecisePose(body, x, y, angle_rad);
+  setPrecisePose(body, x, y, angle_rad, c, sn);
 }
 
 void World::placeBoundary(int boundary, double y_m) {
@@ -462,22 +460,32 @@ void World::setBoundaryVelocity(int boundary, double velocity_y_m_per_s) {
       b2Vec2(0.0f, float(velocity_y_m_per_s * s.box2d_units_per_metre / s.box2d_time_per_second)));
 }
 
-World::PrecisePose *&World::preciseSlot(const b2Body *body) {
-  PrecisePose **slot = bodySlot(precise_fragment_, precise_boundary_, body);
+World::PrecisePose &World::preciseSlot(const b2Body *body) {
+  PrecisePose *slot = bodySlot(precise_fragment_, precise_boundary_, body);
   if (!slot) throw std::logic_error("a precise pose of a body that is no fragment or boundary");
   return *slot;
 }
 
+const World::PrecisePose *World::currentPrecisePose(const b2Body *body) const {
+  const BodyRef ref = bodyRef(body);
+  const std::vector<PrecisePose> &slots = ref.fragment >= 0 ? precise_fragment_ : precise_boundary_;
+  const int index = ref.fragment >= 0 ? ref.fragment : ref.boundary;
+  if (index < 0 || std::size_t(index) >= slots.size()) return nullptr;
+  const PrecisePose &pose = slots[std::size_t(index)];
+  if (!pose.known || pose.rounded != body->GetPosition() || pose.rounded_angle != body->GetAngle())
+    return nullptr;
+  return &pose;
+}
+
 void World::setPrecisePose(b2Body *body, double x, double y, double angle) {
-  PrecisePose *&slot = preciseSlot(body);
-  bool added = false;
-  if (!slot) {
-    auto [it, inserted] = precise_.try_emplace(body); // its address outlives rehashing
-    slot = &it->second;
-    added = inserted;
-  }
-  PrecisePose &pose = *slot;
-  if (added) {
+  setPrecisePose(body, x, y, angle, std::cos(angle), std::sin(angle));
+}
+
+void World::setPrecisePose(b2Body *body, double x, double y, double angle, double cos_angle,
+                           double sin_angle) {
+  PrecisePose &pose = preciseSlot(body);
+  if (!pose.known) {
+    pose.known = true;
     pose.synced = body->GetPosition();
     pose.synced_angle = body->GetAngle();
     for (const b2Fixture *f = body->GetFixtureList(); f; f = f->GetNext()) {
@@ -490,6 +498,8 @@ void World::setPrecisePose(b2Body *body, double x, double y, double angle) {
   pose.x = x;
   pose.y = y;
   pose.angle = angle;
+  pose.cos_angle = cos_angle;
+  pose.sin_angle = sin_angle;
   pose.rounded = b2Vec2(float(x), float(y));
   pose.rounded_angle = float(angle);
   const double moved = double((pose.rounded - pose.synced).Length()) +
@@ -512,12 +522,10 @@ BodyState World::bodyState(const b2Body *body) const {
   const b2Vec2 p = body->GetPosition(), v = body->GetLinearVelocity();
   BodyState state{p.x, p.y, body->GetAngle(), v.x, v.y, body->GetAngularVelocity(),
                   p.x, p.y, body->GetAngle()};
-  const auto precise = precise_.find(body);
-  if (precise != precise_.end() && precise->second.rounded == p &&
-      precise->second.rounded_angle == body->GetAngle()) {
-    state.precise_x = precise->second.x;
-    state.precise_y = precise->second.y;
-    state.precise_angle = precise->second.angle;
+  if (const PrecisePose *precise = currentPrecisePose(body)) {
+    state.precise_x = precise->x;
+    state.precise_y = precise->y;
+    state.precise_angle = precise->angle;
   }
   return state;
 }
@@ -535,12 +543,19 @@ void World::finishPlacing() {
     body->SetLinearVelocity(b2Vec2(0.0f, 0.0f));
     body->SetAngularVelocity(0.0f);
   }
-  for (auto &[body, pose] : precise_)
-    if (pose.synced != pose.rounded || pose.synced_angle != pose.rounded_angle) {
-      const_cast<b2Body *>(body)->SetTransform(pose.rounded, pose.rounded_angle);
-      pose.synced = pose.rounded;
-      pose.synced_angle = pose.rounded_angle;
-    }
+  auto sync = [](b2Body *body, PrecisePose &pose) {
+    if (!pose.known || (pose.synced == pose.rounded && pose.synced_angle == pose.rounded_angle))
+      return;
+    body->SetTransform(pose.rounded, pose.rounded_angle);
+    pose.synced = pose.rounded;
+    pose.synced_angle = pose.rounded_angle;
+  };
+  // By id: the order the proxies move in shapes Box2D's broadphase tree, and
+  // so the order of the contacts it finds next.
+  for (std::size_t i = 0; i < precise_fragment_.size(); ++i)
+    if (fragments_[i].alive) sync(fragments_[i].body, precise_fragment_[i]);
+  for (std::size_t i = 0; i < precise_boundary_.size(); ++i)
+    sync(boundaries_[i], precise_boundary_[i]);
 }
 
 double World::fragmentBoundingRadius_m(int fragment) const {
@@ -582,12 +597,10 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
   };
   auto preciseTransform = [&](const b2Body *body) {
     box2d_reading::PreciseTransform xf;
-    const PrecisePose *precise = preciseSlot(body);
-    if (precise && precise->rounded == body->GetPosition() &&
-        precise->rounded_angle == body->GetAngle()) {
+    if (const PrecisePose *precise = currentPrecisePose(body)) {
       xf.position = Vec2(precise->x, precise->y);
-      xf.cos = std::cos(precise->angle);
-      xf.sin = std::sin(precise->angle);
+      xf.cos = precise->cos_angle;
+      xf.sin = precise->sin_angle;
     } else {
       const b2Transform &t = body->GetTransform();
       xf.position = Vec2(t.p.x, t.p.y);
@@ -861,8 +874,8 @@ void World::collideTravelled() {
     CollidedPose *pose = collidedPose(body);
     if (!pose) continue;
     const BodyRef ref = bodyRef(body);
-    const PrecisePose *placed = preciseSlot(body); // none: not moved since the world was made
-    const double reach = placed ? placed->reach : 0.0;
+    const PrecisePose &placed = preciseSlot(body); // not known: not moved since the world was made
+    const double reach = placed.known ? placed.reach : 0.0;
     const double travel = double((body->GetPosition() - pose->position).Length()) +
                           std::abs(double(body->GetAngle() - pose->angle)) * reach;
     if (pose->known && !pose->proxies_moved && travel < recollide_travel_) continue;

@@ -12,7 +12,6 @@
 #include <map>
 #include <memory>
 #include <tuple>
-#include <unordered_map>
 #include <vector>
 
 class b2World;
@@ -414,7 +413,9 @@ private:
   /// float position of 200 mm in mm units resolves 15 nm, about 1e-3 of a
   /// contact's overlap. Used while the body's float pose is what they rounded to.
   struct PrecisePose {
+    bool known = false; ///< false: not placed since the world was made
     double x = 0.0, y = 0.0, angle = 0.0;
+    double cos_angle = 1.0, sin_angle = 0.0; ///< computed once per placement
     b2Vec2 rounded{0.0f, 0.0f};
     float rounded_angle = 0.0f;
     /// Where Box2D's broadphase last saw the body, and how far its fixtures
@@ -423,12 +424,15 @@ private:
     float synced_angle = 0.0f;
     double reach = 0.0;
   };
-  std::unordered_map<const b2Body *, PrecisePose> precise_;
-  /// precise_'s entry of each fragment and boundary (null: none), so that
-  /// the minimiser's placements need no hash lookup.
-  std::vector<PrecisePose *> precise_fragment_, precise_boundary_;
-  PrecisePose *&preciseSlot(const b2Body *body);
+  /// By fragment and boundary id, contiguous: the minimiser places every
+  /// body every iteration.
+  std::vector<PrecisePose> precise_fragment_, precise_boundary_;
+  PrecisePose &preciseSlot(const b2Body *body);
+  /// The body's precise pose while its float pose is that pose's rounding, else null.
+  const PrecisePose *currentPrecisePose(const b2Body *body) const;
   void setPrecisePose(b2Body *body, double x, double y, double angle);
+  void setPrecisePose(b2Body *body, double x, double y, double angle, double cos_angle,
+                      double sin_angle);
   /// A body's Box2D numbers and its precise pose; a body made at the
   /// recorded float pose given back its precise pose and its motion.
   BodyState bodyState(const b2Body *body) const;
