@@ -39,6 +39,16 @@ T *bodySlot(std::vector<T> &by_fragment, std::vector<T> &by_boundary, const b2Bo
   if (slots.size() <= std::size_t(index)) slots.resize(std::size_t(index) + 1);
   return &slots[std::size_t(index)];
 }
+// The same entry without growing the vectors: null where there is none yet.
+template <class T>
+const T *bodySlot(const std::vector<T> &by_fragment, const std::vector<T> &by_boundary,
+                  const b2Body *body) {
+  const BodyRef ref = bodyRef(body);
+  const std::vector<T> &slots = ref.fragment >= 0 ? by_fragment : by_boundary;
+  const int index = ref.fragment >= 0 ? ref.fragment : ref.boundary;
+  if (index < 0 || slots.size() <= std::size_t(index)) return nullptr;
+  return &slots[std::size_t(index)];
+}
 
 BodyRef bodyRef(b2Fixture *fixture) {
   BodyRef ref = bodyRef(fixture->GetBody());
@@ -467,14 +477,11 @@ World::PrecisePose &World::preciseSlot(const b2Body *body) {
 }
 
 const World::PrecisePose *World::currentPrecisePose(const b2Body *body) const {
-  const BodyRef ref = bodyRef(body);
-  const std::vector<PrecisePose> &slots = ref.fragment >= 0 ? precise_fragment_ : precise_boundary_;
-  const int index = ref.fragment >= 0 ? ref.fragment : ref.boundary;
-  if (index < 0 || std::size_t(index) >= slots.size()) return nullptr;
-  const PrecisePose &pose = slots[std::size_t(index)];
-  if (!pose.known || pose.rounded != body->GetPosition() || pose.rounded_angle != body->GetAngle())
+  const PrecisePose *pose = bodySlot(precise_fragment_, precise_boundary_, body);
+  if (!pose || !pose->known || pose->rounded != body->GetPosition() ||
+      pose->rounded_angle != body->GetAngle())
     return nullptr;
-  return &pose;
+  return pose;
 }
 
 void World::setPrecisePose(b2Body *body, double x, double y, double angle) {
