@@ -11,7 +11,8 @@ namespace rc {
 
 namespace {
 
-// FIRE's constants (Bitzek et al. 2006, their recommended values).
+// FIRE's constants (Bitzek et al. 2006, their recommended values; others
+// measured in docs/numerics.md "FIRE's largest step").
 constexpr int kDelaySteps = 5;
 constexpr double kStepGrowth = 1.1;
 constexpr double kStepCut = 0.5;
