@@ -100,8 +100,10 @@ TEST(Oedometer, TheWorldIsMadeAgainAfterTheSetWorkAndAResumeThereGivesTheRows) {
   // The boundary hook (checkpoints, stops) is called where the world is made
   // again: after loading, then once the rows since the last call have cost
   // numerics.rebuild_after_iterations. A run stopped at the second such
-  // boundary and resumed gives the rows of the run never stopped.
-  OedometerDef def = tinySpecimen({"numerics.rebuild_after_iterations=1500"});
+  // boundary and resumed gives the rows of the run never stopped. The
+  // specimen's first failure takes 5,360 iterations and the next 990, so at
+  // 6,000 the second call comes after two rows: one boundary is passed by.
+  OedometerDef def = tinySpecimen({"numerics.rebuild_after_iterations=6000"});
   const OedometerResult full = runOedometer(def, 3);
   std::vector<long> work_at_calls;
   std::vector<std::size_t> rows_at_calls;
@@ -125,7 +127,7 @@ TEST(Oedometer, TheWorldIsMadeAgainAfterTheSetWorkAndAResumeThereGivesTheRows) {
   ASSERT_TRUE(stopped.interrupted);
   ASSERT_EQ(rows_at_calls.size(), 2u);
   EXPECT_EQ(rows_at_calls[0], 1u); // the loading row
-  EXPECT_GE(work_at_calls[1], 1500);
+  EXPECT_GE(work_at_calls[1], 6000);
   EXPECT_GT(rows_at_calls[1], rows_at_calls[0] + 1) << "no boundary was passed by";
   const OedometerResult resumed = resumeOedometer(def, saved, "saved", "", {});
   ASSERT_EQ(resumed.creep.size(), full.creep.size());

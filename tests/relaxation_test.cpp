@@ -562,16 +562,16 @@ TEST(QuasiStatic, NewtonSlidesAtTheFrictionLimit) {
 }
 
 // A collision pass with a recollide travel recomputes the manifolds of the
-// bodies that travelled that far and reads the others' as they are. After a
-// split of the cluster under the platen (friction 10), at rest, one piece is
-// moved by 3 um and the other by 0.2 um, the travel 1 um: only the first's
-// contacts are recomputed, and its loads are those of a pass that recomputes
-// every manifold, to the last bit (its contacts, the other piece's
-// included, are recomputed in both); the second's are within 1e-4 of the
-// platen load (its floor and platen contacts are face contacts, carried
-// exactly by a rigid motion: what can differ is the float rounding of
-// Box2D's recomputed points, measured 0 to 8e-6 of the platen load).
-TEST(QuasiStatic, RecollideTravelRecomputesTheTravelledBodiesAndReadsTheOthers) {
+// bodies that travelled that far and carries the contacts between the
+// others. After a split of the cluster under the platen (friction 10), at
+// rest, one piece is moved by 3 um and the other by 0.2 um, the travel 1 um:
+// only the first's contacts are recomputed, and its loads are those of a
+// pass that recomputes every manifold, to the last bit (its contacts, the
+// other piece's included, are recomputed in both); the second's are within
+// 1e-4 of the platen load (its floor and platen contacts are face contacts,
+// carried exactly by a translation: what can differ is the float rounding
+// of Box2D's recomputed points, measured 0 to 8e-6 of the platen load).
+TEST(QuasiStatic, RecollideTravelRecomputesTheTravelledBodiesAndCarriesTheOthers) {
   BodyLoads loads[2];
   long recomputed[2] = {};
   int pieces[2] = {};
@@ -611,6 +611,57 @@ TEST(QuasiStatic, RecollideTravelRecomputesTheTravelledBodiesAndReadsTheOthers) 
   EXPECT_GT(recomputed[0], 0);
   EXPECT_LT(recomputed[0], recomputed[1]); // not the second piece's floor and platen contacts
   EXPECT_GT(loads[1].fragment_carried_N[pieces[1]], PlatenScene::kForce_N); // it is loaded
+}
+
+// A pass in which no body travelled the recollide travel recomputes no
+// manifold and carries every contact: its loads are those of a carried pass
+// from the same state, to the last bit. Both pieces of a split cluster under
+// the platen (friction 10), at rest, are moved by 0.22 um and turned by
+// 1e-6 rad (5 nm at a cell's reach), the travel 1 um.
+TEST(QuasiStatic, RecollideTravelCarriesTheContactsBetweenBodiesNotDue) {
+  BodyLoads loads[2];
+  long recomputed = -1;
+  std::vector<int> alive;
+  int platen_id = -1;
+  for (int k = 0; k < 2; ++k) {
+    SCOPED_TRACE(k == 0 ? "collision pass, recollide travel 1 um" : "carried pass");
+    PlatenScene scene(10.0);
+    World &world = *scene.world;
+    platen_id = scene.platen;
+    splitFirstFragment(world, CrackLine{Vec2(0.0, 0.0005), Vec2(1.0, 0.0)});
+    const QuasiStaticPlaten platen{scene.platen, PlatenScene::kForce_N};
+    ASSERT_TRUE(
+        relaxQuasiStatic(world, softDef(scene, QuasiStaticSolver::fire, 1e-7), platen).converged);
+    alive = world.aliveFragments();
+    ASSERT_EQ(alive.size(), 2u);
+    world.setRecollideTravel(1e-6);
+    world.softContactLoads(QuasiStaticDef{}.law, nullptr, loads[k]); // every manifold
+    BodyIncrements moved;
+    moved.fragment_m.assign(world.fragments().size(), Vec2::Zero());
+    moved.fragment_rad.assign(world.fragments().size(), 0.0);
+    moved.boundary_y_m.assign(std::size_t(world.boundaryCount()), 0.0);
+    for (int id : alive) {
+      moved.fragment_m[id] = Vec2(1e-7, -2e-7);
+      moved.fragment_rad[id] = 1e-6;
+      const Pose pose = world.fragmentPose(id);
+      world.placeFragment(id, world.fragmentCentre_m(id) + moved.fragment_m[id],
+                          pose.angle_rad + moved.fragment_rad[id]);
+    }
+    const long before = world.manifoldsRecomputed();
+    world.softContactLoads(QuasiStaticDef{}.law, &moved, loads[k], nullptr,
+                           k == 0 ? ContactGeometry::collide : ContactGeometry::carry);
+    if (k == 0) recomputed = world.manifoldsRecomputed() - before;
+    world.setRecollideTravel(0.0);
+  }
+  EXPECT_EQ(recomputed, 0);
+  for (int id : alive) {
+    EXPECT_EQ(loads[0].fragment_N[id], loads[1].fragment_N[id]);
+    EXPECT_EQ(loads[0].fragment_Nm[id], loads[1].fragment_Nm[id]);
+    EXPECT_EQ(loads[0].fragment_points[id], loads[1].fragment_points[id]);
+    EXPECT_GT(loads[0].fragment_carried_N[id], PlatenScene::kForce_N); // both are loaded
+  }
+  EXPECT_EQ(loads[0].boundary_y_N[std::size_t(platen_id)],
+            loads[1].boundary_y_N[std::size_t(platen_id)]);
 }
 
 // After a split, Newton, FIRE with the affine step, FIRE keeping the points

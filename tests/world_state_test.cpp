@@ -193,3 +193,24 @@ TEST(WorldState, MadeAgainWhereTheMinimiserPlacedItsBodies) {
   EXPECT_GT(largest_N, 100.0); // pressed: contacts carry load
   EXPECT_GT(largest_change_N, 1e-3) << "the float poses alone should move the loads";
 }
+
+TEST(WorldState, APlacementIsReadBackInDoubleUntilBox2DMovesTheBody) {
+  // FIRE starts from fragmentPlacement: where placeFragment put the
+  // centre of mass, to about 1e-15 m, not Box2D's float rounding of it (nm at
+  // these coordinates); once Box2D moves the body, Box2D's pose again.
+  BoxScene scene;
+  scene.steps(3000);
+  World &world = *scene.world;
+  const int id = world.aliveFragments().front();
+  const Vec2 centre = world.fragmentCentre_m(id) + Vec2(3.3e-9, -2.1e-9);
+  const double angle = world.fragmentPose(id).angle_rad + 1.1e-8;
+  world.placeFragment(id, centre, angle);
+  const Pose placed = world.fragmentPlacement(id);
+  EXPECT_LT((placed.position_m - centre).norm(), 1e-15);
+  EXPECT_EQ(placed.angle_rad, angle);
+  EXPECT_GT((world.fragmentCentre_m(id) - centre).norm(), 1e-12); // the float rounding
+  world.setFragmentVelocity(id, Vec2(0.0, 0.5), 5.0);             // separating: Box2D moves it
+  scene.steps(1);
+  EXPECT_EQ(world.fragmentPlacement(id).position_m, world.fragmentCentre_m(id));
+  EXPECT_EQ(world.fragmentPlacement(id).angle_rad, world.fragmentPose(id).angle_rad);
+}

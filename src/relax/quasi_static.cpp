@@ -50,6 +50,15 @@ QuasiStaticReport relaxQuasiStatic(World &world, const QuasiStaticDef &def,
   const bool servo = bodies.servo;
   std::vector<Vec2> &centre = bodies.centre;
   std::vector<double> &angle = bodies.angle;
+  // Collision passes carry the contacts between bodies not due, so a body
+  // starts where the last minimisation left it: from Box2D's float rounding
+  // of it (up to 8 nm at 200 mm) its first move would jump by that much,
+  // which a carried contact keeps until its body is due.
+  for (int id : alive) {
+    const Pose placed = world.fragmentPlacement(id);
+    centre[id] = placed.position_m;
+    angle[id] = placed.angle_rad;
+  }
   const std::vector<double> &radius = bodies.radius;
   std::vector<Vec2> velocity(fragment_count, Vec2::Zero());
   std::vector<double> spin(fragment_count, 0.0);

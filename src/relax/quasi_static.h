@@ -65,8 +65,9 @@ struct QuasiStaticDef {
   double carry_travel_m = 4e-6;
   /// FIRE: a collision pass recomputes the manifolds of a body's contacts
   /// only once it has travelled this far since they were last recomputed
-  /// (World::setRecollideTravel); the others are read at the present poses,
-  /// as between passes. A balance is confirmed by a pass over every contact.
+  /// (World::setRecollideTravel); a contact between two bodies that have not
+  /// is carried, as between passes (an iteration 3 % cheaper at 200 mm and
+  /// 14 % at 400 mm). A balance is confirmed by a pass over every contact.
   /// 0: every manifold at every pass. 0.5 um: the 200 mm ensemble (12
   /// seeds) and the 400 mm one (4 seeds) within their scatter, 30 % less
   /// relaxation time per failure at 400 mm; 2 um lowered the 400 mm creep

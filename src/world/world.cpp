@@ -735,35 +735,81 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
                                manifold->localNormal.y});
     }
   };
-  // The last pass's points, carried since, if dropped points are kept.
+  // The last pass's points, carried since: for a partial pass, and if
+  // dropped points are kept.
+  const bool partial = recollide_travel_ > 0.0 && moved && !moving;
+  const bool carried_state = !moving && soft_points_.size() == contacts_.size();
+  const bool keyed = keep_dropped_ && carried_state && point_keys_.size() == contacts_.size();
   std::vector<ContactPoint> &last_points = last_points_;
   std::vector<PointKey> &last_keys = last_keys_;
   last_points.clear();
   last_keys.clear();
-  if (keep_dropped_ && !moving && soft_points_.size() == contacts_.size() &&
-      point_keys_.size() == contacts_.size()) {
+  last_soft_points_.clear();
+  last_pass_contacts_.clear();
+  if (keyed || (partial && carried_state)) {
     last_points.swap(contacts_);
-    last_keys.swap(point_keys_);
+    last_soft_points_.swap(soft_points_);
+    last_pass_contacts_.swap(pass_contacts_);
+    if (keyed) last_keys.swap(point_keys_);
   }
   contacts_.clear();
   soft_points_.clear();
   point_keys_.clear();
+  pass_contacts_.clear();
   if (moving) {
     localSoftContacts(*moving, evaluate);
     return;
   }
-  const bool partial = recollide_travel_ > 0.0 && moved;
   if (partial) {
     collideTravelled();
   } else {
     collideNow();
     if (recollide_travel_ > 0.0) rememberCollidedPoses();
   }
-  for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext())
+  // A contact between two bodies that are not due keeps its manifold, and its
+  // bodies moved less than the recollide travel since it was recomputed: its
+  // points are carried, as between passes, not read again.
+  const std::vector<PassContact> &last_pass = last_pass_contacts_;
+  std::size_t next_last = 0;
+  auto carriedFromLastPass = [&](b2Contact *contact) {
+    if (!partial || !carried_state) return false;
+    const BodyRef a = bodyRef(contact->GetFixtureA()), b = bodyRef(contact->GetFixtureB());
+    if (recollided(a) || recollided(b)) return false;
+    // The contact list keeps its order; new contacts come first and are due.
+    std::size_t k = next_last;
+    while (k < last_pass.size() && last_pass[k].contact != contact) ++k;
+    if (k == last_pass.size()) return false;
+    b2Manifold *manifold = contact->GetManifold();
+    const std::size_t first = last_pass[k].first;
+    if (first + std::size_t(manifold->pointCount) > last_soft_points_.size() ||
+        last_soft_points_[first] != &manifold->points[0])
+      return false;
+    next_last = k + 1;
+    pass_contacts_.push_back({contact, contacts_.size()});
+    for (int i = 0; i < manifold->pointCount; ++i) {
+      ContactPoint point = last_points[first + std::size_t(i)];
+      const auto [from_a, from_b] = carry(point);
+      b2ManifoldPoint &mp = manifold->points[i];
+      load(point, mp, from_b - from_a);
+      point.point_m += 0.5 * (from_a + from_b);
+      contacts_.push_back(point);
+      soft_points_.push_back(&mp);
+      if (keep_dropped_)
+        point_keys_.push_back({fixtureId(contact->GetFixtureA()), fixtureId(contact->GetFixtureB()),
+                               mp.id.key, int(manifold->type), manifold->localNormal.x,
+                               manifold->localNormal.y});
+    }
+    return true;
+  };
+  for (b2Contact *contact = world_->GetContactList(); contact; contact = contact->GetNext()) {
+    if (!contact->IsTouching() || !contact->IsEnabled()) continue;
+    if (carriedFromLastPass(contact)) continue;
+    pass_contacts_.push_back({contact, contacts_.size()});
     evaluate(contact);
+  }
   const std::size_t last_manifold_points = manifold_points_;
   manifold_points_ = contacts_.size();
-  if (last_points.empty()) return;
+  if (!keyed || last_points.empty()) return;
   // The last pass's points that may have been dropped: those of recomputed
   // manifolds, and the kept ones (a manifold read as it is keeps its points).
   std::vector<std::size_t> &checked = checked_points_;
@@ -1137,6 +1183,18 @@ Pose World::fragmentPose(int fragment) const {
 
 Vec2 World::fragmentCentre_m(int fragment) const {
   return def_.scale.toMetres(fragments_.at(fragment).body->GetWorldCenter());
+}
+
+Pose World::fragmentPlacement(int fragment) const {
+  const b2Body *body = fragments_.at(fragment).body;
+  const PrecisePose *precise = currentPrecisePose(body);
+  if (!precise) return {fragmentCentre_m(fragment), double(body->GetAngle())};
+  const b2Vec2 local = body->GetLocalCenter();
+  const double c = precise->cos_angle, s = precise->sin_angle;
+  const Scale &scale = def_.scale;
+  return {Vec2(scale.toMetres(precise->x + (c * local.x - s * local.y)),
+               scale.toMetres(precise->y + (s * local.x + c * local.y))),
+          precise->angle};
 }
 
 double World::fragmentMass_kg(int fragment) const {

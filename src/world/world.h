@@ -251,9 +251,11 @@ public:
   /// the manifolds of a body's contacts only once it has travelled
   /// `travel_m` (centre plus rotation x reach) since they were last
   /// recomputed, or once its broadphase proxies moved (a new contact may have
-  /// begun); every other manifold is read as it is at the bodies' present
-  /// poses, as a carried pass reads it. A pass without `moved` recomputes
-  /// every manifold. 0 (the default): every manifold at every pass.
+  /// begun): such a body is due. A due body's contacts are read at the
+  /// present poses; a contact between two bodies not due keeps the last
+  /// pass's points, carried by the bodies' increments as between passes. A
+  /// pass without `moved` recomputes and reads every manifold. 0 (the
+  /// default): every manifold at every pass.
   void setRecollideTravel(double travel_m);
   /// Contact manifolds Box2D has recomputed in collision passes so far (a
   /// pass over every contact counts them all): what setRecollideTravel saves.
@@ -293,7 +295,12 @@ public:
   int particleCount() const { return int(particles_.size()); }
 
   Pose fragmentPose(int fragment) const;
-  Vec2 fragmentCentre_m(int fragment) const;  ///< centre of mass, world frame
+  Vec2 fragmentCentre_m(int fragment) const; ///< centre of mass, world frame
+  /// The centre of mass (m) and angle where placeFragment last put the
+  /// fragment, in double, while Box2D's float pose is their rounding (up to
+  /// 8 nm off at 200 mm in mm units); else Box2D's. FIRE starts from it, so
+  /// that its first move does not snap bodies to the rounding.
+  Pose fragmentPlacement(int fragment) const;
   double fragmentMass_kg(int fragment) const; ///< per m thickness
   /// Polar moment of inertia about the centre of mass, kg m^2 per m thickness.
   double fragmentInertia_kg_m2(int fragment) const;
@@ -385,6 +392,15 @@ private:
   /// the last pass came from manifolds (the rest were kept ones).
   std::vector<std::size_t> checked_points_;
   std::size_t manifold_points_ = 0;
+  /// The last pass's touching contacts in the order it read them, and where
+  /// their points are among its points: a partial pass carries those whose
+  /// bodies are not due.
+  struct PassContact {
+    const b2Contact *contact = nullptr;
+    std::size_t first = 0;
+  };
+  std::vector<PassContact> pass_contacts_, last_pass_contacts_;
+  std::vector<b2ManifoldPoint *> last_soft_points_;
   /// softContactLoads' fragment centres, m, and which are known (capacity kept).
   std::vector<Vec2> soft_centre_m_;
   std::vector<char> soft_centre_known_;
