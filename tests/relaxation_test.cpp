@@ -519,7 +519,9 @@ TEST(QuasiStatic, NewtonReturnsToAKnownEquilibriumFromAPerturbedStart) {
 // contacts carry the pull (to the solve's tolerance, 1e-6 of the carried
 // load), none beyond its cap, and some at it (within 1e-3: measured 5 of
 // 10 points within 1e-3, the others at 0.76-0.96). At 1.05 none exists: no
-// balance in 300 iterations, and the cluster slides with the pull.
+// balance in 300 iterations, and the cluster slides with the pull. Newton
+// starts at Box2D's float pose; from the double pose FIRE starts at, its
+// active set cycles at 0.95 (docs/numerics.md "Collision passes").
 TEST(QuasiStatic, NewtonSlidesAtTheFrictionLimit) {
   for (const double share : {0.95, 1.05}) {
     SCOPED_TRACE(share);
