@@ -693,15 +693,25 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
     point.separation_m += (from_b - from_a).dot(point.normal);
     return std::pair(from_a, from_b);
   };
+  // A point carried and loaded at the bodies' present poses.
+  auto carryAndLoad = [&](ContactPoint &point, b2ManifoldPoint &mp) {
+    const auto [from_a, from_b] = carry(point);
+    load(point, mp, from_b - from_a);
+    point.point_m += 0.5 * (from_a + from_b);
+  };
   if (geometry == ContactGeometry::carry && moved && soft_points_.size() == contacts_.size()) {
-    for (std::size_t k = 0; k < contacts_.size(); ++k) {
-      ContactPoint &point = contacts_[k];
-      const auto [from_a, from_b] = carry(point);
-      load(point, *soft_points_[k], from_b - from_a);
-      point.point_m += 0.5 * (from_a + from_b);
-    }
+    for (std::size_t k = 0; k < contacts_.size(); ++k) carryAndLoad(contacts_[k], *soft_points_[k]);
     return;
   }
+  auto pointKey = [&](const b2Contact *contact, const b2ManifoldPoint &mp) {
+    const b2Manifold *manifold = contact->GetManifold();
+    return PointKey{fixtureId(contact->GetFixtureA()),
+                    fixtureId(contact->GetFixtureB()),
+                    mp.id.key,
+                    int(manifold->type),
+                    manifold->localNormal.x,
+                    manifold->localNormal.y};
+  };
   fragment_xf.resize(fragment_count);
   boundary_xf.resize(boundary_count);
   fragment_known.assign(fragment_count, 0);
@@ -729,10 +739,7 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
                  : Vec2::Zero());
       contacts_.push_back(point);
       soft_points_.push_back(&mp);
-      if (keep_dropped_)
-        point_keys_.push_back({fixtureId(fixture_a), fixtureId(fixture_b), mp.id.key,
-                               int(manifold->type), manifold->localNormal.x,
-                               manifold->localNormal.y});
+      if (keep_dropped_) point_keys_.push_back(pointKey(contact, mp));
     }
   };
   // The last pass's points, carried since: for a partial pass, and if
@@ -771,8 +778,9 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
   // points are carried, as between passes, not read again.
   const std::vector<PassContact> &last_pass = last_pass_contacts_;
   std::size_t next_last = 0;
+  const bool carry_not_due = partial && carried_state;
   auto carriedFromLastPass = [&](b2Contact *contact) {
-    if (!partial || !carried_state) return false;
+    if (!carry_not_due) return false;
     const BodyRef a = bodyRef(contact->GetFixtureA()), b = bodyRef(contact->GetFixtureB());
     if (recollided(a) || recollided(b)) return false;
     // The contact list keeps its order; new contacts come first and are due.
@@ -788,16 +796,11 @@ void World::softContactLoads(const SoftContactLaw &law, const BodyIncrements *mo
     pass_contacts_.push_back({contact, contacts_.size()});
     for (int i = 0; i < manifold->pointCount; ++i) {
       ContactPoint point = last_points[first + std::size_t(i)];
-      const auto [from_a, from_b] = carry(point);
       b2ManifoldPoint &mp = manifold->points[i];
-      load(point, mp, from_b - from_a);
-      point.point_m += 0.5 * (from_a + from_b);
+      carryAndLoad(point, mp);
       contacts_.push_back(point);
       soft_points_.push_back(&mp);
-      if (keep_dropped_)
-        point_keys_.push_back({fixtureId(contact->GetFixtureA()), fixtureId(contact->GetFixtureB()),
-                               mp.id.key, int(manifold->type), manifold->localNormal.x,
-                               manifold->localNormal.y});
+      if (keep_dropped_) point_keys_.push_back(pointKey(contact, mp));
     }
     return true;
   };
